@@ -42,7 +42,7 @@ class LinkState:
             self.next_due_s.pop(msg_id, None)
         else:
             self.intervals_s[msg_id] = 1.0 / rate_hz
-            self.next_due_s.setdefault(msg_id, 0.0)
+            self.next_due_s[msg_id] = 0.0  # due at once, then at the new rate
 
 
 class VehicleEndpoint:

@@ -100,7 +100,7 @@ def attitude(codec: mavlink.MAVLink, s: Snapshot) -> Message:
 def vfr_hud(codec: mavlink.MAVLink, s: Snapshot) -> Message:
     speed = speed_over_ground(s.state)
     return codec.vfr_hud_encode(
-        speed, speed, round(_heading_deg(s)) % 360, s.throttle_pct, 0.0, 0.0
+        speed, speed, round(_heading_deg(s)) % 360, abs(s.throttle_pct), 0.0, 0.0
     )
 
 
