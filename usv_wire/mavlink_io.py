@@ -50,6 +50,7 @@ class Transport:
         self.codec = new_codec(system_id, component_id)
         self.bad_data = 0
         self.received = 0
+        self._peer: object = None
 
     def fileno(self) -> int:
         return int(self._conn.fd) if self._conn.fd is not None else -1
@@ -81,6 +82,12 @@ class Transport:
             return b""
         if isinstance(data, str):  # mavutil returns "" when nothing is waiting
             return b""
+        peer = getattr(self._conn, "port", None)
+        if isinstance(self._conn, mavutil.mavtcpin) and peer is not self._peer:
+            self._peer = peer  # a new client: what the last one left half-sent is not its
+            self.codec.buf = bytearray()
+            self.codec.buf_index = 0
+            self.codec.expected_length = mavlink.HEADER_LEN_V1 + 2
         if data == b"" and isinstance(self._conn, mavutil.mavtcpin) and self._conn.port:
             # The peer closed: mavutil would keep reading the dead socket; accept anew instead.
             self._conn.port.close()
