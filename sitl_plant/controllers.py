@@ -106,8 +106,8 @@ class Actuators:
         tau_r_cmd = clamp(tau_r_cmd, -p.tau_r_max, p.tau_r_max)
         du = p.tau_u_rate * dt
         dr = p.tau_r_rate * dt
-        self.tau_u = clamp(tau_u_cmd, self.tau_u - du, self.tau_u + du)
-        self.tau_r = clamp(tau_r_cmd, self.tau_r - dr, self.tau_r + dr)
+        self.tau_u = min(max(tau_u_cmd, self.tau_u - du), self.tau_u + du)
+        self.tau_r = min(max(tau_r_cmd, self.tau_r - dr), self.tau_r + dr)
         return self.tau_u, self.tau_r
 
 

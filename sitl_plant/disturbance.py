@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
-_BLOCK = 4096  # normals drawn per refill: one numpy call per few hundred steps
+_BLOCK = 1024  # steps of normals drawn per refill: one numpy call per 1024 steps
 
 
 @dataclass(frozen=True, slots=True)
@@ -84,64 +84,54 @@ class Disturbance:
     def __init__(self, spec: DisturbanceSpec, dt: float, rng: np.random.Generator) -> None:
         self.spec = spec
         self._rng = rng
-        self._axes: list[tuple[tuple[float, ...], tuple[float, ...], float]] = []
+        coefficients: list[float] = []
         for sigma in spec.sigmas():
             q = intensity_for(sigma, spec.omega_rad_s, spec.zeta)
             phi, qd = discretise(spec.omega_rad_s, spec.zeta, q, dt)
             chol = np.linalg.cholesky(qd + 1e-30 * np.eye(2))
-            self._axes.append(
-                (
-                    (float(phi[0, 0]), float(phi[0, 1]), float(phi[1, 0]), float(phi[1, 1])),
-                    (float(chol[0, 0]), float(chol[1, 0]), float(chol[1, 1])),
-                    spec.omega_rad_s**2,
-                )
-            )
-        self._x = [[0.0, 0.0] for _ in range(3)]
-        self._normals: list[float] = []
+            coefficients += [phi[0, 0], phi[0, 1], phi[1, 0], phi[1, 1]]
+            coefficients += [chol[0, 0], chol[1, 0], chol[1, 1]]
+        self._c = tuple(float(c) for c in coefficients)
+        self._gain = spec.omega_rad_s**2
+        self._x: tuple[float, ...] = (0.0,) * 6  # (x1, x2) of the u, v and r channels
+        self._normals: list[list[float]] = []
         self._i = 0
         self.value: tuple[float, float, float] = (0.0, 0.0, 0.0)
         if spec.enabled:
             self._start_stationary()
 
     def _start_stationary(self) -> None:
-        """Draw the initial filter state from its stationary distribution (no start-up transient)."""
+        """Start from the stationary distribution, so there is no start-up transient."""
         omega, zeta = self.spec.omega_rad_s, self.spec.zeta
-        for axis, sigma in enumerate(self.spec.sigmas()):
+        x: list[float] = []
+        for sigma in self.spec.sigmas():
             q = intensity_for(sigma, omega, zeta)
-            var_x1 = q / (4.0 * zeta * omega**3)
-            var_x2 = q / (4.0 * zeta * omega)
-            self._x[axis] = [
-                float(self._rng.normal(0.0, math.sqrt(var_x1))),
-                float(self._rng.normal(0.0, math.sqrt(var_x2))),
-            ]
-        self.value = self._output()
-
-    def _normal(self) -> float:
-        if self._i >= len(self._normals):
-            self._normals = self._rng.standard_normal(_BLOCK).tolist()
-            self._i = 0
-        z = self._normals[self._i]
-        self._i += 1
-        return z
-
-    def _output(self) -> tuple[float, float, float]:
-        return (
-            self._axes[0][2] * self._x[0][0],
-            self._axes[1][2] * self._x[1][0],
-            self._axes[2][2] * self._x[2][0],
-        )
+            x.append(float(self._rng.normal(0.0, math.sqrt(q / (4.0 * zeta * omega**3)))))
+            x.append(float(self._rng.normal(0.0, math.sqrt(q / (4.0 * zeta * omega)))))
+        self._x = tuple(x)
+        g = self._gain
+        self.value = (g * x[0], g * x[2], g * x[4])
 
     def step(self) -> tuple[float, float, float]:
         """Advance one ``dt`` and return ``(xi_u, xi_v, xi_r)`` for the next step."""
         if not self.spec.enabled:
             return self.value
-        for axis in range(3):
-            (p00, p01, p10, p11), (l00, l10, l11), _ = self._axes[axis]
-            x = self._x[axis]
-            n0 = self._normal()
-            n1 = self._normal()
-            x0 = p00 * x[0] + p01 * x[1] + l00 * n0
-            x1 = p10 * x[0] + p11 * x[1] + l10 * n0 + l11 * n1
-            x[0], x[1] = x0, x1
-        self.value = self._output()
+        if self._i >= len(self._normals):
+            self._normals = self._rng.standard_normal((_BLOCK, 6)).tolist()
+            self._i = 0
+        n = self._normals[self._i]
+        self._i += 1
+        c = self._c
+        u1, u2, v1, v2, r1, r2 = self._x
+        x = (
+            c[0] * u1 + c[1] * u2 + c[4] * n[0],
+            c[2] * u1 + c[3] * u2 + c[5] * n[0] + c[6] * n[1],
+            c[7] * v1 + c[8] * v2 + c[11] * n[2],
+            c[9] * v1 + c[10] * v2 + c[12] * n[2] + c[13] * n[3],
+            c[14] * r1 + c[15] * r2 + c[18] * n[4],
+            c[16] * r1 + c[17] * r2 + c[19] * n[4] + c[20] * n[5],
+        )
+        self._x = x
+        g = self._gain
+        self.value = (g * x[0], g * x[2], g * x[4])
         return self.value

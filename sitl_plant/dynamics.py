@@ -22,12 +22,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 State = tuple[float, float, float, float, float, float]
 ZERO_XI: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class VesselParams:
     """Inertia, damping and actuator limits of one hull (SI units)."""
 
@@ -51,6 +52,23 @@ class VesselParams:
     max_turn_rate_deg_s: float  # what the heading controller will ask of the hull
     max_speed_m_s: float  # the speed a controller may ask for
 
+    @cached_property
+    def rates(self) -> tuple[float, ...]:
+        """Eq. 1's coefficients divided by the inertias, computed once per hull."""
+        return (
+            self.m22 / self.m11,
+            self.d_u / self.m11,
+            self.d_uu / self.m11,
+            1.0 / self.m11,
+            self.m11 / self.m22,
+            self.d_v / self.m22,
+            self.d_vv / self.m22,
+            (self.m11 - self.m22) / self.m33,
+            self.d_r / self.m33,
+            self.d_rr / self.m33,
+            1.0 / self.m33,
+        )
+
     def steady_speed(self, tau_u: float) -> float:
         """Surge speed at which constant ``tau_u`` balances damping (straight ahead, no sway)."""
         a, b = self.d_uu, self.d_u
@@ -65,17 +83,36 @@ class VesselParams:
 def derivative(
     state: State, tau_u: float, tau_r: float, p: VesselParams, xi: tuple[float, float, float]
 ) -> State:
-    """Right-hand side of eq. 1: ``d/dt (x, y, psi, u, v, r)``."""
+    """Right-hand side of eq. 1: ``d/dt (x, y, psi, u, v, r)``.
+
+    In the hull's ``rates`` form: ``u' = (m22 v r - d_u u - d_|u|u |u| u + tau_u) / m11`` and
+    so on, the divisions done once per hull.
+    """
     _, _, psi, u, v, r = state
+    return _rhs(
+        psi, u, v, r, p.rates, k_tau_u=p.rates[3] * tau_u, k_tau_r=p.rates[10] * tau_r, xi=xi
+    )
+
+
+def _rhs(
+    psi: float,
+    u: float,
+    v: float,
+    r: float,
+    k: tuple[float, ...],
+    k_tau_u: float,
+    k_tau_r: float,
+    xi: tuple[float, float, float],
+) -> State:
     c = math.cos(psi)
     s = math.sin(psi)
     return (
         u * c - v * s,
         u * s + v * c,
         r,
-        (p.m22 * v * r - p.d_u * u - p.d_uu * abs(u) * u + tau_u) / p.m11 + xi[0],
-        (-p.m11 * u * r - p.d_v * v - p.d_vv * abs(v) * v) / p.m22 + xi[1],
-        ((p.m11 - p.m22) * u * v - p.d_r * r - p.d_rr * abs(r) * r + tau_r) / p.m33 + xi[2],
+        k[0] * v * r - (k[1] + k[2] * abs(u)) * u + k_tau_u + xi[0],
+        -k[4] * u * r - (k[5] + k[6] * abs(v)) * v + xi[1],
+        k[7] * u * v - (k[8] + k[9] * abs(r)) * r + k_tau_r + xi[2],
     )
 
 
@@ -89,17 +126,20 @@ def rk4_step(
 ) -> State:
     """One classical Runge-Kutta step of eq. 1 with inputs and disturbance held over ``dt``.
 
-    Written out by hand: this is the innermost loop of every simulation.
+    Written out by hand, as this is the innermost loop of every simulation: the position does
+    not enter the right-hand side, so the intermediate stages carry only ``(psi, u, v, r)``.
     """
     h = 0.5 * dt
     x, y, psi, u, v, r = state
-    a1, b1, c1, d1, e1, f1 = derivative(state, tau_u, tau_r, p, xi)
-    s2 = (x + h * a1, y + h * b1, psi + h * c1, u + h * d1, v + h * e1, r + h * f1)
-    a2, b2, c2, d2, e2, f2 = derivative(s2, tau_u, tau_r, p, xi)
-    s3 = (x + h * a2, y + h * b2, psi + h * c2, u + h * d2, v + h * e2, r + h * f2)
-    a3, b3, c3, d3, e3, f3 = derivative(s3, tau_u, tau_r, p, xi)
-    s4 = (x + dt * a3, y + dt * b3, psi + dt * c3, u + dt * d3, v + dt * e3, r + dt * f3)
-    a4, b4, c4, d4, e4, f4 = derivative(s4, tau_u, tau_r, p, xi)
+    k = p.rates
+    fu = k[3] * tau_u
+    fr = k[10] * tau_r
+    a1, b1, c1, d1, e1, f1 = _rhs(psi, u, v, r, k, fu, fr, xi)
+    a2, b2, c2, d2, e2, f2 = _rhs(psi + h * c1, u + h * d1, v + h * e1, r + h * f1, k, fu, fr, xi)
+    a3, b3, c3, d3, e3, f3 = _rhs(psi + h * c2, u + h * d2, v + h * e2, r + h * f2, k, fu, fr, xi)
+    a4, b4, c4, d4, e4, f4 = _rhs(
+        psi + dt * c3, u + dt * d3, v + dt * e3, r + dt * f3, k, fu, fr, xi
+    )
     w = dt / 6.0
     return (
         x + w * (a1 + 2.0 * (a2 + a3) + a4),

@@ -19,6 +19,7 @@ class TrafficScript:
     nav_status: int
     maneuvers: list[tuple[float, float | None, float | None, int | None]]
     _next: int = 0
+    _command: HelmCommand | None = None
 
     @classmethod
     def from_target(cls, target: Target) -> TrafficScript:
@@ -38,6 +39,10 @@ class TrafficScript:
         )
 
     def command(self, t_s: float) -> HelmCommand:
+        if self._command is not None and (
+            self._next >= len(self.maneuvers) or self.maneuvers[self._next][0] > t_s
+        ):
+            return self._command
         while self._next < len(self.maneuvers) and self.maneuvers[self._next][0] <= t_s:
             _, heading_deg, speed, status = self.maneuvers[self._next]
             if heading_deg is not None:
@@ -47,4 +52,5 @@ class TrafficScript:
             if status is not None:
                 self.nav_status = status
             self._next += 1
-        return HelmCommand(self.speed_m_s, heading_rad=self.heading_rad)
+        self._command = HelmCommand(self.speed_m_s, heading_rad=self.heading_rad)
+        return self._command

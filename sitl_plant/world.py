@@ -89,7 +89,11 @@ class World:
         params = HULLS[hull]
         state = (position[0], position[1], math.radians(heading_deg), speed, 0.0, 0.0)
         stepper = VesselStepper(
-            params, state, disturbance_spec(self.scenario.environment, params.length_m), rng, self.dt
+            params,
+            state,
+            disturbance_spec(self.scenario.environment, params.length_m),
+            rng,
+            self.dt,
         )
         stepper.actuators.tau_u = params.surge_force_for(speed)  # under way at the start
         return stepper

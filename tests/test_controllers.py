@@ -43,7 +43,7 @@ def test_thirty_degree_step_settles_without_overshoot(speed):
 
 
 def test_heading_error_wraps_through_north():
-    t, heading, _ = step_response(TELEMETRON_USV, 5.0, 20.0, 40.0, heading0_deg=350.0)
+    _, heading, _ = step_response(TELEMETRON_USV, 5.0, 20.0, 40.0, heading0_deg=350.0)
     assert (heading[-1] % 360.0) == pytest.approx(10.0, abs=0.2)
     turned = np.degrees(np.unwrap(np.radians(heading)))
     assert turned[-1] - 350.0 == pytest.approx(20.0, abs=0.2)  # to starboard, through north
@@ -57,7 +57,7 @@ def test_large_step_respects_the_turn_rate_limit():
 
 
 def test_ship_turns_slowly_and_settles():
-    t, heading, _ = step_response(TRAFFIC_SHIP, 6.0, 30.0, 240.0)
+    _, heading, _ = step_response(TRAFFIC_SHIP, 6.0, 30.0, 240.0)
     assert np.max(np.diff(heading) / 0.1) <= TRAFFIC_SHIP.max_turn_rate_deg_s * 1.05
     assert (heading - 30.0).max() < 3.0
     assert abs(heading[-1] - 30.0) < 0.2

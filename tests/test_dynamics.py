@@ -70,7 +70,7 @@ def test_trajectory_does_not_depend_on_the_step_size():
 
     def run(dt: float) -> tuple[float, ...]:
         state = (0.0, 0.0, 0.0, 3.0, 0.0, 0.0)
-        for k in range(int(round(60.0 / dt))):
+        for k in range(round(60.0 / dt)):
             t = k * dt
             tau_r = 800.0 if t < 20.0 else -400.0  # piecewise constant, switching on both grids
             state = rk4_step(state, 15000.0, tau_r, p, ZERO, dt)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import socket
 import sys
@@ -23,7 +24,9 @@ from usv_wire.session import ZenohOptions
 VEL_ONLY = 3559
 SPEEDUP = 20
 
-WINDY = CALM.replace("disturbances = false", "disturbances = true") + """
+WINDY = (
+    CALM.replace("disturbances = false", "disturbances = true")
+    + """
 [[targets]]
 mmsi = 211000009
 position_m = [2000.0, 2000.0]
@@ -31,6 +34,7 @@ heading_deg = 180.0
 speed_m_s = 4.0
 maneuvers = [{ at_s = 30.0, heading_deg = 225.0 }]
 """
+)
 
 
 def start_plant(tmp_path: Path, text: str, *extra: str, speedup: float = SPEEDUP):
@@ -126,7 +130,7 @@ def test_two_links_at_once_and_garbage_is_ignored(tmp_path):
 
 
 def test_truth_is_published_for_every_vessel_at_ten_hertz(plant):
-    proc, _, zport = plant
+    _, _, zport = plant
     received: dict[int, list[Truth]] = {}
     decoder = msgspec.json.Decoder(Truth)
 
@@ -138,14 +142,15 @@ def test_truth_is_published_for_every_vessel_at_ten_hertz(plant):
     with options.open() as session:
         session.declare_subscriber(keys.TRUTH_ALL, on_sample)
         deadline = time.monotonic() + 20.0
-        while time.monotonic() < deadline and min(
-            (len(v) for v in received.values()), default=0
-        ) < 200:
+        while (
+            time.monotonic() < deadline
+            and min((len(v) for v in received.values()), default=0) < 200
+        ):
             time.sleep(0.05)
     assert set(received) == {999000001, 211000009}
     target = received[211000009]
     times = [t.t_s for t in target]
-    assert max(b - a for a, b in zip(times, times[1:], strict=False)) <= 0.1 + 1e-6
+    assert max(b - a for a, b in itertools.pairwise(times)) <= 0.1 + 1e-6
     assert target[-1].role == "target" and target[-1].ais_class == "A"
     assert math.hypot(target[-1].north_m - 2000.0, target[-1].east_m - 2000.0) > 10.0
     assert target[-1].lat_deg > 38.0

@@ -78,7 +78,7 @@ class ManagedProcess:
             )
 
     def wait_until(self, ready: Callable[[], bool], timeout_s: float, what: str) -> None:
-        """Poll ``ready`` until true; fail early if the process dies, late if it never gets there."""
+        """Poll ``ready`` until true; fail at once if the process dies, at the timeout if not."""
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             self.check_alive()

@@ -9,6 +9,7 @@ process never share state and messages such as AIS_VESSEL (id 301) always fit.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 from collections.abc import Iterator
 from typing import Any
@@ -108,4 +109,6 @@ class Transport:
             log.debug("%s: write failed: %s", self.url, exc)
 
     def close(self) -> None:
-        self._conn.close()
+        # mavutil's tcp client has no socket left after a failed reconnect
+        with contextlib.suppress(OSError, AttributeError):
+            self._conn.close()

@@ -54,12 +54,12 @@ class _Table(msgspec.Struct, forbid_unknown_fields=True, kw_only=True, frozen=Tr
     pass
 
 
-class Datum(_Table):
+class Datum(_Table, frozen=True):
     lat_deg: Annotated[float, msgspec.Meta(ge=-85.0, le=85.0)]
     lon_deg: Annotated[float, msgspec.Meta(ge=-180.0, le=180.0)]
 
 
-class Maneuver(_Table):
+class Maneuver(_Table, frozen=True):
     """From ``at_s`` on, the target's helmsman steers ``heading_deg`` at ``speed_m_s``."""
 
     at_s: NonNeg
@@ -68,7 +68,7 @@ class Maneuver(_Table):
     nav_status: NavStatusName | None = None
 
 
-class OwnShip(_Table):
+class OwnShip(_Table, frozen=True):
     mmsi: Mmsi
     position_m: Point
     heading_deg: Heading
@@ -79,7 +79,7 @@ class OwnShip(_Table):
     system_id: Annotated[int, msgspec.Meta(ge=1, le=250)] | None = None
 
 
-class Target(_Table):
+class Target(_Table, frozen=True):
     mmsi: Mmsi
     position_m: Point
     heading_deg: Heading
@@ -92,7 +92,7 @@ class Target(_Table):
     maneuvers: list[Maneuver] = []
 
 
-class Environment(_Table):
+class Environment(_Table, frozen=True):
     """Eq. 2-3 disturbances, given as the stationary std of the accelerations on the USV.
 
     Other hulls feel the same sea, Froude-scaled (see ``sitl_plant.disturbance``).
@@ -106,7 +106,7 @@ class Environment(_Table):
     zeta: Annotated[float, msgspec.Meta(gt=0.0, le=2.0)] = 0.7
 
 
-class Ais(_Table):
+class Ais(_Table, frozen=True):
     """The simulated transponders' errors and the radio link (defaults: a good GNSS, no loss)."""
 
     position_sigma_m: NonNeg = 5.0
@@ -118,7 +118,7 @@ class Ais(_Table):
     jitter_s: NonNeg = 0.2
 
 
-class Colav(_Table):
+class Colav(_Table, frozen=True):
     """Collision-avoidance thresholds (see ``autopilot.colregs`` for how each is used)."""
 
     mode: Literal["colregs", "paper"] = "colregs"
@@ -134,14 +134,14 @@ class Colav(_Table):
     filter: Literal["imm", "cv-paper"] = "imm"
 
 
-class Scoring(_Table):
+class Scoring(_Table, frozen=True):
     """Separation thresholds between hull centres for an 8 m USV among 80 m ships."""
 
     collision_m: Positive = 50.0
     near_miss_m: Positive = 150.0
 
 
-class Scenario(_Table):
+class Scenario(_Table, frozen=True):
     name: str
     duration_s: Positive
     seed: int

@@ -58,7 +58,9 @@ def add_zenoh_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="enable multicast scouting (off by default so parallel runs stay apart)",
     )
-    group.add_argument("--zenoh-config", metavar="FILE", help="a Zenoh JSON5 config file to start from")
+    group.add_argument(
+        "--zenoh-config", metavar="FILE", help="a Zenoh JSON5 config file to start from"
+    )
 
 
 def zenoh_options(args: argparse.Namespace) -> ZenohOptions:

@@ -80,7 +80,9 @@ class VehicleEndpoint:
         }
         self._ignored = {"HEARTBEAT", "MISSION_ACK", "TIMESYNC", "SYSTEM_TIME", "AIS_VESSEL"}
 
-    def add_link(self, name: str, codec: mavlink.MAVLink, send: Callable[[Message], None]) -> LinkState:
+    def add_link(
+        self, name: str, codec: mavlink.MAVLink, send: Callable[[Message], None]
+    ) -> LinkState:
         link = LinkState(name, codec, send)
         for msg_id, rate in DEFAULT_RATES_HZ.items():
             link.set_rate(msg_id, rate)
@@ -119,9 +121,7 @@ class VehicleEndpoint:
         params = (msg.param1, msg.param2, msg.param3, msg.param4, float(msg.x), float(msg.y))
         self._ack(link, msg, msg.command, self._command(link, msg.command, params, t_s))
 
-    def _command(
-        self, link: LinkState, command: int, p: tuple[float, ...], t_s: float
-    ) -> int:
+    def _command(self, link: LinkState, command: int, p: tuple[float, ...], t_s: float) -> int:
         fw = self.firmware
         if command == mavlink.MAV_CMD_COMPONENT_ARM_DISARM:
             if p[0] >= 0.5:
@@ -185,9 +185,11 @@ class VehicleEndpoint:
 
     def _on_request_data_stream(self, link: LinkState, msg: Message, t_s: float) -> None:
         rate = float(msg.req_message_rate) if msg.start_stop else 0.0
-        groups = list(STREAMS) if msg.req_stream_id == mavlink.MAV_DATA_STREAM_ALL else [
-            msg.req_stream_id
-        ]
+        groups = (
+            list(STREAMS)
+            if msg.req_stream_id == mavlink.MAV_DATA_STREAM_ALL
+            else [msg.req_stream_id]
+        )
         for group in groups:
             for msg_id in STREAMS.get(group, ()):
                 link.set_rate(msg_id, rate)
@@ -197,7 +199,9 @@ class VehicleEndpoint:
     def _param_value(self, codec: mavlink.MAVLink, name: str) -> Message:
         store = self.firmware.params
         kind = (
-            mavlink.MAV_PARAM_TYPE_INT32 if store.is_integer(name) else mavlink.MAV_PARAM_TYPE_REAL32
+            mavlink.MAV_PARAM_TYPE_INT32
+            if store.is_integer(name)
+            else mavlink.MAV_PARAM_TYPE_REAL32
         )
         return codec.param_value_encode(
             name.encode(), store[name], kind, len(store.names), store.index(name)
@@ -260,7 +264,9 @@ class VehicleEndpoint:
             )  # fmt: skip
         link.send(reply)
 
-    def _mission_ack(self, link: LinkState, msg: Message, result: int, mission_type: int = 0) -> None:
+    def _mission_ack(
+        self, link: LinkState, msg: Message, result: int, mission_type: int = 0
+    ) -> None:
         link.send(
             link.codec.mission_ack_encode(
                 msg.get_srcSystem(), msg.get_srcComponent(), result, mission_type

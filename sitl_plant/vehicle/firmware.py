@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from sitl_plant.dynamics import State, wrap_2pi
 from sitl_plant.stepper import HelmCommand
@@ -63,7 +63,7 @@ class NavStatus:
     desired_heading_rad: float = 0.0
     target_bearing_rad: float = 0.0
     wp_dist_m: float = 0.0
-    speed_error_m_s: float = 0.0
+    desired_speed_m_s: float = 0.0
 
 
 class Firmware:
@@ -82,6 +82,7 @@ class Firmware:
         self._guided_rate = 0.0
         self._guided_speed = 0.0
         self._guided_target: tuple[float, float] = (0.0, 0.0)
+        self._guided_command = HelmCommand(0.0)
         self._last_setpoint_t = -math.inf
         self._auto_speed: float | None = None
         self.home_ne: tuple[float, float] = (0.0, 0.0)
@@ -137,12 +138,17 @@ class Firmware:
         self._guided_heading = wrap_2pi(heading_rad)
         self._guided_speed = self._clamp_speed(speed_m_s)
         self._last_setpoint_t = t_s
+        self._guided_command = HelmCommand(self._guided_speed, heading_rad=self._guided_heading)
+        self.nav.desired_heading_rad = self._guided_heading
+        self.nav.desired_speed_m_s = self._guided_speed
 
     def set_guided_turn_rate(self, rate_rad_s: float, speed_m_s: float, t_s: float) -> None:
         self.guided = Guided.TURN_RATE
         self._guided_rate = rate_rad_s
         self._guided_speed = self._clamp_speed(speed_m_s)
         self._last_setpoint_t = t_s
+        self._guided_command = HelmCommand(self._guided_speed, turn_rate_rad_s=rate_rad_s)
+        self.nav.desired_speed_m_s = self._guided_speed
 
     def set_guided_position(self, north_m: float, east_m: float, t_s: float) -> None:
         self.guided = Guided.POSITION
@@ -154,6 +160,7 @@ class Firmware:
         speed = self._clamp_speed(speed_m_s)
         self._auto_speed = speed
         self._guided_speed = speed
+        self._guided_command = replace(self._guided_command, speed_m_s=speed)
 
     def _clamp_speed(self, speed_m_s: float) -> float:
         limit = self.params["WP_SPEED"] or self.params["CRUISE_SPEED"]
@@ -181,12 +188,8 @@ class Firmware:
         ):
             self.guided = Guided.STOPPED
             self.events.append(Event("Guided: target not received last 3secs, stopping", 4))
-        if self.guided is Guided.HEADING:
-            self.nav.desired_heading_rad = self._guided_heading
-            self.nav.speed_error_m_s = self._guided_speed - state[3]
-            return HelmCommand(self._guided_speed, heading_rad=self._guided_heading)
-        if self.guided is Guided.TURN_RATE:
-            return HelmCommand(self._guided_speed, turn_rate_rad_s=self._guided_rate)
+        if self.guided in (Guided.HEADING, Guided.TURN_RATE):
+            return self._guided_command
         if self.guided is Guided.POSITION:
             command = self._steer_to(state, self._guided_target, self.params["WP_SPEED"])
             if command is None:
@@ -233,7 +236,7 @@ class Firmware:
         self.nav.target_bearing_rad = bearing
         self.nav.desired_heading_rad = bearing
         self.nav.wp_dist_m = dist
-        self.nav.speed_error_m_s = speed - state[3]
+        self.nav.desired_speed_m_s = speed
         if dist <= self.params["WP_RADIUS"]:
             return None
         return HelmCommand(speed, heading_rad=bearing)

@@ -75,7 +75,9 @@ def apply_position_target(fw: Firmware, msg: Message, snap: Snapshot, t_s: float
         heading = math.atan2(msg.vy, msg.vx) + body_offset
     if not yaw_ignore:
         heading = msg.yaw + body_offset
-    direction = -1.0 if (not vel_ignore and not (yaw_ignore and rate_ignore) and msg.vx < 0) else 1.0
+    direction = (
+        -1.0 if (not vel_ignore and not (yaw_ignore and rate_ignore) and msg.vx < 0) else 1.0
+    )
 
     if not pos_ignore:
         north, east = _target_position(msg, snap, is_global, frame)

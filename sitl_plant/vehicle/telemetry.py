@@ -162,7 +162,7 @@ def nav_controller_output(codec: mavlink.MAVLink, s: Snapshot) -> Message:
         round(math.degrees(wrap_pi(nav.target_bearing_rad))),
         min(round(nav.wp_dist_m), 65535),
         0.0,
-        nav.speed_error_m_s,
+        nav.desired_speed_m_s - speed_over_ground(s.state),
         0.0,
     )
 

@@ -1,0 +1,1 @@
+"""AIS over Zenoh: simulated transponders and real receivers feeding one decoder."""

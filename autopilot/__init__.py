@@ -1,0 +1,1 @@
+"""The companion-computer process: AIS tracks, COLREGs behaviours, LOS guidance, MAVLink setpoints."""

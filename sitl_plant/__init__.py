@@ -1,0 +1,1 @@
+"""The simulated world: the paper's 3-DOF vessels and an ArduPilot-Rover-compatible MAVLink vehicle."""
