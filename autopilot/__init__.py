@@ -1,1 +1,2 @@
-"""The companion-computer process: AIS tracks, COLREGs behaviours, LOS guidance, MAVLink setpoints."""
+"""The companion-computer process: AIS tracks, COLREGs behaviours, LOS guidance and MAVLink
+setpoints."""

@@ -1,1 +1,2 @@
-"""The simulated world: the paper's 3-DOF vessels and an ArduPilot-Rover-compatible MAVLink vehicle."""
+"""The simulated world: the paper's 3-DOF vessels behind an ArduPilot-Rover-compatible
+MAVLink vehicle."""
