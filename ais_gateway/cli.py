@@ -1,0 +1,96 @@
+"""``usv-ais``: AIS over Zenoh from simulated transponders or real receivers and logs."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+import time
+from pathlib import Path
+from types import FrameType
+
+from ais_gateway.gateway import Gateway
+from ais_gateway.sources import log_file, network, serial_port, sim
+from ais_gateway.transponder import TransponderBank
+from usv_wire import keys
+from usv_wire.scenario import ScenarioError, load
+from usv_wire.session import add_zenoh_arguments, zenoh_options
+
+log = logging.getLogger("usv-ais")
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="usv-ais", description=__doc__)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--record", type=Path, metavar="FILE", help="append a time-tagged log")
+    common.add_argument("--status-period", type=float, default=10.0, metavar="S")
+    common.add_argument("--log-level", default="INFO")
+    add_zenoh_arguments(common)
+    sub = parser.add_subparsers(dest="source", required=True)
+    p = sub.add_parser("sim", parents=[common], help="transponder model over sim/truth/*")
+    p.add_argument("--scenario", required=True, metavar="FILE", help="for [ais] noise and seed")
+    p = sub.add_parser("udp", parents=[common], help="NMEA datagrams")
+    p.add_argument("--listen", required=True, metavar="HOST:PORT")
+    p = sub.add_parser("tcp", parents=[common], help="an NMEA feed served over TCP")
+    p.add_argument("address", metavar="HOST:PORT")
+    p = sub.add_parser("serial", parents=[common], help="a receiver on a serial port")
+    p.add_argument("device")
+    p.add_argument("--baud", type=int, default=38400)
+    p = sub.add_parser("file", parents=[common], help="replay of a log")
+    p.add_argument("path", type=Path)
+    p.add_argument("--rate", default="max", help="realtime, max (default) or a factor N")
+    return parser.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    logging.basicConfig(
+        level=args.log_level.upper(), format="%(asctime)s %(name)s %(levelname)s %(message)s"
+    )
+    stop = False
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        nonlocal stop
+        stop = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    try:
+        bank = None
+        if args.source == "sim":
+            scenario = load(args.scenario)
+            bank = TransponderBank(scenario.ais, scenario.seed)
+        rate = log_file.parse_rate(args.rate) if args.source == "file" else None
+        if args.source == "file" and not args.path.is_file():
+            raise ValueError(f"{args.path}: no such file")
+    except (ScenarioError, ValueError) as exc:
+        log.error("%s", exc)
+        return 2
+    with zenoh_options(args).open() as session:
+        gateway = Gateway(args.source, session, args.record, args.status_period)
+        token = session.liveliness().declare_token(keys.alive("ais", args.source))
+        log.info("usv-ais %s ready", args.source)
+        last_t = time.time()
+        try:
+            if bank is not None:
+                last_t = sim.run(session, gateway, bank, lambda: stop)
+            elif args.source == "udp":
+                network.run_udp(args.listen, gateway, lambda: stop)
+            elif args.source == "tcp":
+                network.run_tcp(args.address, gateway, lambda: stop)
+            elif args.source == "serial":
+                serial_port.run(args.device, args.baud, gateway, lambda: stop)
+            else:
+                last_t = log_file.run(args.path, rate, gateway, lambda: stop)
+        except (OSError, ValueError) as exc:
+            log.error("%s: %s", args.source, exc)
+            return 2
+        finally:
+            gateway.close(last_t)
+            token.undeclare()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

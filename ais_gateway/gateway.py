@@ -1,0 +1,81 @@
+"""Decoder plus publication: every source hands its lines to one :class:`Gateway`."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import IO
+
+import zenoh
+from pyais.util import checksum
+
+from ais_gateway.nmea import AisDecoder, Output
+from usv_wire import keys
+from usv_wire.schemas import AisPosition, AisStatic, AisStatus, Codec, NmeaSample
+
+log = logging.getLogger(__name__)
+
+
+def tagged_line(sample: NmeaSample) -> str:
+    """A recorded line: an NMEA 4.10 tag block with the receive time in ms, then the sentence."""
+    block = f"c:{round(sample.t_s * 1000.0)},s:{sample.source}"[:60]
+    return f"\\{block}*{checksum(block.encode()):02X}\\{sample.sentence}\n"
+
+
+class Gateway:
+    """Feeds lines to the decoder, publishes what comes out, records, and reports counters."""
+
+    def __init__(
+        self,
+        source: str,
+        session: zenoh.Session | None,
+        record: Path | None = None,
+        status_period_s: float = 10.0,
+    ) -> None:
+        self.decoder = AisDecoder(source)
+        self.session = session
+        self.status_period_s = status_period_s
+        self._publishers: dict[str, zenoh.Publisher] = {}
+        self._record: IO[str] | None = open(record, "a", encoding="ascii") if record else None  # noqa: SIM115
+        self._next_status_t: float | None = None
+        self.published = 0
+
+    def _put(self, key: str, payload: bytes) -> None:
+        if self.session is None:
+            return
+        publisher = self._publishers.get(key)
+        if publisher is None:
+            publisher = self._publishers[key] = self.session.declare_publisher(key)
+        publisher.put(payload)
+        self.published += 1
+
+    def publish(self, outputs: list[Output]) -> None:
+        for out in outputs:
+            if isinstance(out, NmeaSample):
+                self._put(keys.AIS_NMEA, Codec.encode(out))
+                if self._record is not None:
+                    self._record.write(tagged_line(out))
+            elif isinstance(out, AisPosition):
+                self._put(keys.ais_position(out.mmsi), Codec.encode(out))
+            elif isinstance(out, AisStatic):
+                self._put(keys.ais_static(out.mmsi), Codec.encode(out))
+
+    def line(self, text: str, t_s: float) -> None:
+        """One received line at receive time ``t_s`` (Unix seconds, real or simulated)."""
+        self.publish(self.decoder.feed(text, t_s))
+        if self._next_status_t is None:
+            self._next_status_t = t_s + self.status_period_s
+        elif t_s >= self._next_status_t:
+            self.report_status(t_s)
+            self._next_status_t = t_s + self.status_period_s
+
+    def report_status(self, t_s: float) -> None:
+        counters = dict(sorted(self.decoder.counters.items()))
+        log.info("%s: %s", self.decoder.source, " ".join(f"{k}={v}" for k, v in counters.items()))
+        self._put(keys.AIS_STATUS, Codec.encode(AisStatus(t_s, self.decoder.source, counters)))
+
+    def close(self, t_s: float) -> None:
+        self.decoder.flush()
+        self.report_status(t_s)
+        if self._record is not None:
+            self._record.close()
