@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from pyais.bit_vector import bit_vector
+from pyais.constants import TurnRate
 from pyais.messages import MSG_CLASS
 from pyais.util import checksum
 
@@ -33,8 +34,10 @@ log = logging.getLogger(__name__)
 
 POSITION_TYPES = frozenset({1, 2, 3, 18, 19})
 STATIC_TYPES = frozenset({5, 24})
-#: Shortest payload (bits) that carries every field we read, per type (ITU-R M.1371-5).
-MIN_BITS = {1: 168, 2: 168, 3: 168, 18: 168, 19: 312, 5: 420, 24: 160}
+#: Shortest payload (bits) that still carries every field we read, per type (ITU-R M.1371-5):
+#: through the time stamp for position reports (the radio status after it may be cut short, as
+#: some transponders do), through the destination for type 5, the name or dimensions for 24.
+MIN_BITS = {1: 143, 2: 143, 3: 143, 18: 139, 19: 139, 5: 420, 24: 160}
 HEX = frozenset("0123456789ABCDEFabcdef")
 
 Output = NmeaSample | AisPosition | AisStatic
@@ -233,8 +236,8 @@ class AisDecoder:
         sog = _available(msg.speed, 102.3, 102.2, "sog", self, sentence)
         cog = _available(msg.course, 360.0, 359.95, "cog", self, sentence)
         heading = _available(msg.heading, 511, 359, "heading", self, sentence)
-        turn = getattr(msg, "turn", None)
-        rot = float(turn) if turn is not None and abs(float(turn)) < 720.0 else None
+        turn = getattr(msg, "turn", None)  # deg/min, or a TurnRate code: no rate available
+        rot = None if turn is None or isinstance(turn, TurnRate) else float(turn)
         second = msg.second if msg.second is not None and msg.second < 60 else None
         status = getattr(msg, "status", None)
         self.counters["positions"] += 1

@@ -10,8 +10,8 @@ When (ITU-R M.1371-5, Annex 1, Table 1 and 2; the paper's Table I):
 * Class B "CS": 30 s above 2 kn, 3 min at or below.
 * Static and voyage data (type 5; types 24 A and B for Class B): every 6 min.
 * "Changing course": the heading has changed by more than 5 deg over the last 30 s (a sustained
-  rate of turn of 10 deg/min). The short interval then holds until the turn has been over for
-  30 s, which is how a transponder keeps the higher rate while the heading settles.
+  rate of turn of 10 deg/min). The short interval therefore starts a few seconds into a turn and
+  holds until the heading has been steady (within 5 deg) for up to 30 s after it.
 * A transmission is due when the interval since the last one has elapsed; when the interval
   shortens (a turn starts, the ship speeds up) the next report comes at once on the new interval.
   Each vessel starts at a random phase and each interval carries a small uniform jitter, so
@@ -67,7 +67,6 @@ class CourseChange:
     """Is the vessel changing course? (heading change over the last ``TURN_WINDOW_S``)."""
 
     history: deque[tuple[float, float]] = field(default_factory=deque)
-    last_turning_t: float = -math.inf
 
     def update(self, t_s: float, heading_deg: float) -> bool:
         history = self.history
@@ -75,9 +74,7 @@ class CourseChange:
         while len(history) > 2 and history[1][0] <= t_s - TURN_WINDOW_S:
             history.popleft()
         change = abs((heading_deg - history[0][1] + 180.0) % 360.0 - 180.0)
-        if change > TURN_THRESHOLD_DEG:
-            self.last_turning_t = t_s
-        return t_s - self.last_turning_t < TURN_WINDOW_S
+        return change > TURN_THRESHOLD_DEG
 
 
 def quantise(value: float, step: float) -> float:
@@ -100,6 +97,7 @@ class Transponder:
     next_static_t: float = math.nan
     last_position_t: float = -math.inf
     interval_s: float = 0.0
+    announce: bool = False  # the reporting rate changed: the next report is a type 3
     turning: CourseChange = field(default_factory=CourseChange)
 
 
@@ -143,12 +141,14 @@ class TransponderBank:
             unit.next_position_t = t + float(unit.rng.uniform(0.0, interval))
             unit.next_static_t = t + float(unit.rng.uniform(0.0, 60.0))
             unit.interval_s = interval
-        rate_change = interval != unit.interval_s
+        if interval != unit.interval_s:
+            unit.announce = True
         if interval < unit.interval_s:
             unit.next_position_t = min(unit.next_position_t, unit.last_position_t + interval)
         unit.interval_s = interval
         if t >= unit.next_position_t:
-            sentences += self._position(unit, truth, sog_kn, itdma=rate_change)
+            sentences += self._position(unit, truth, sog_kn, itdma=unit.announce)
+            unit.announce = False
             unit.last_position_t = t
             jitter = float(unit.rng.uniform(-self.noise.jitter_s, self.noise.jitter_s))
             unit.next_position_t = t + max(interval + jitter, 0.5)
