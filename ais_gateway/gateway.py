@@ -63,6 +63,10 @@ class Gateway:
     def line(self, text: str, t_s: float) -> None:
         """One received line at receive time ``t_s`` (Unix seconds, real or simulated)."""
         self.publish(self.decoder.feed(text, t_s))
+        self.tick(t_s)
+
+    def tick(self, t_s: float) -> None:
+        """Report the counters when ``status_period_s`` has passed; sources call it when idle."""
         if self._next_status_t is None:
             self._next_status_t = t_s + self.status_period_s
         elif t_s >= self._next_status_t:

@@ -6,7 +6,7 @@ import argparse
 import importlib
 import logging
 
-SUITES = ["plant"]
+SUITES = ["plant", "ais"]
 
 
 def main() -> None:

@@ -33,6 +33,7 @@ def run_udp(listen: str, gateway: Gateway, stop: StopFlag, ready: StopFlag | Non
             try:
                 data, peer = sock.recvfrom(65536)
             except TimeoutError:
+                gateway.tick(time.time())
                 continue
             buffer = buffers.setdefault(peer, LineBuffer())
             lines = buffer.feed(data if data.endswith(b"\n") else data + b"\n")
@@ -56,6 +57,7 @@ def run_tcp(address: str, gateway: Gateway, stop: StopFlag, max_backoff_s: float
                     try:
                         data = sock.recv(65536)
                     except TimeoutError:
+                        gateway.tick(time.time())
                         continue
                     if not data:
                         log.warning("tcp %s:%d closed the connection", host, port)

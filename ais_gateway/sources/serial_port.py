@@ -20,6 +20,7 @@ def run(device: str, baud: int, gateway: Gateway, stop: StopFlag) -> None:
         while not stop():
             data = port.read(4096)
             if not data:
+                gateway.tick(time.time())
                 continue
             now = time.time()
             for line in buffer.feed(data):
