@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import time
 from pathlib import Path
 from typing import IO
 
@@ -66,12 +67,14 @@ class Gateway:
         self.tick(t_s)
 
     def tick(self, t_s: float) -> None:
-        """Report the counters when ``status_period_s`` has passed; sources call it when idle."""
+        """Report the counters every ``status_period_s`` of wall time (for the operator, whatever
+        the stream's pace); sources call it when idle too."""
+        now = time.monotonic()
         if self._next_status_t is None:
-            self._next_status_t = t_s + self.status_period_s
-        elif t_s >= self._next_status_t:
+            self._next_status_t = now + self.status_period_s
+        elif now >= self._next_status_t:
             self.report_status(t_s)
-            self._next_status_t = t_s + self.status_period_s
+            self._next_status_t = now + self.status_period_s
 
     def report_status(self, t_s: float) -> None:
         counters = dict(sorted(self.decoder.counters.items()))

@@ -7,7 +7,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pymap3d
 
 from sitl_plant.disturbance import DisturbanceSpec
 from sitl_plant.dynamics import course_over_ground, speed_over_ground
@@ -147,16 +146,11 @@ class World:
         return n
 
     def truth(self) -> list[Truth]:
-        """Ground truth of every vessel now (one vectorised geodetic conversion for all)."""
-        states = [v.stepper.state for v in self.vessels]
-        north = np.array([s[0] for s in states])
-        east = np.array([s[1] for s in states])
-        frame = self.frame
-        lat, lon, _ = pymap3d.ned2geodetic(
-            north, east, np.zeros_like(north), frame.lat0_deg, frame.lon0_deg, 0.0
-        )
+        """Ground truth of every vessel now."""
         out = []
-        for i, (vessel, s) in enumerate(zip(self.vessels, states, strict=True)):
+        for vessel in self.vessels:
+            s = vessel.stepper.state
+            lat, lon = self.frame.to_geodetic(s[0], s[1])
             p = vessel.stepper.params
             out.append(
                 Truth(
@@ -164,8 +158,8 @@ class World:
                     utc_s=round(self.utc_s, 6),
                     mmsi=vessel.mmsi,
                     role=vessel.role,
-                    lat_deg=float(lat[i]),
-                    lon_deg=float(lon[i]),
+                    lat_deg=lat,
+                    lon_deg=lon,
                     north_m=s[0],
                     east_m=s[1],
                     heading_deg=math.degrees(s[2]) % 360.0,

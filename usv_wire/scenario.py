@@ -129,7 +129,7 @@ class Colav(_Table, frozen=True):
     stand_on_dcpa_m: Positive = 250.0
     stand_on_tcpa_s: Positive = 180.0
     widen_dcpa_by_sigma: NonNeg = 1.0
-    lookahead_m: Positive = 150.0
+    lookahead_m: Positive = 400.0
     acceptance_radius_m: Positive = 50.0
     filter: Literal["imm", "cv-paper"] = "imm"
 

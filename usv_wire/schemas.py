@@ -97,9 +97,13 @@ class AisStatus(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
 
 
 class TrackState(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
+    """One track: position in the autopilot's local frame and as lat/lon (frame-free)."""
+
     mmsi: int
     north_m: float
     east_m: float
+    lat_deg: float
+    lon_deg: float
     sog_m_s: float
     cog_deg: float
     pos_sigma_m: float

@@ -1,0 +1,94 @@
+"""``usv-autopilot``: the companion-computer process (AIS over Zenoh in, setpoints over MAVLink)."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+from pathlib import Path
+from types import FrameType
+
+from autopilot.core import AutopilotCore, noise_for
+from autopilot.link import CommandRejected, LinkTimeout, VehicleLink
+from autopilot.mission import MissionError, from_qgc_wpl, from_scenario
+from autopilot.node import AutopilotNode
+from usv_wire import keys
+from usv_wire.geodesy import LocalFrame
+from usv_wire.scenario import Ais, Colav, ScenarioError, load
+from usv_wire.session import add_zenoh_arguments, zenoh_options
+
+log = logging.getLogger("usv-autopilot")
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="usv-autopilot", description=__doc__)
+    parser.add_argument("--vehicle", required=True, metavar="URL", help="e.g. tcp:127.0.0.1:5760")
+    parser.add_argument("--mmsi", required=True, type=int, help="the own ship's MMSI")
+    source = parser.add_mutually_exclusive_group()
+    source.add_argument("--mission", type=Path, metavar="FILE", help="a QGC WPL 110 file")
+    source.add_argument("--scenario", type=Path, metavar="FILE", help="a scenario's own ship path")
+    parser.add_argument("--mode", choices=["paper", "colregs"], help="default: the scenario's")
+    parser.add_argument("--arm-timeout", type=float, default=60.0, metavar="S")
+    parser.add_argument("--log-level", default="INFO")
+    add_zenoh_arguments(parser)
+    return parser.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    logging.basicConfig(
+        level=args.log_level.upper(), format="%(asctime)s %(name)s %(levelname)s %(message)s"
+    )
+    colav, noise, path, frame = Colav(), noise_for(Ais()), None, None
+    try:
+        if args.scenario:
+            scenario = load(args.scenario)
+            colav, noise = scenario.colav, noise_for(scenario.ais)
+            path = from_scenario(scenario, args.mmsi)
+            frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
+        elif args.mission:
+            path = from_qgc_wpl(args.mission)
+    except (ScenarioError, MissionError, OSError) as exc:
+        log.error("%s", exc)
+        return 2
+    stop = False
+
+    def on_signal(signum: int, frame_: FrameType | None) -> None:
+        nonlocal stop
+        stop = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    try:
+        link = VehicleLink(args.vehicle)
+        link.wait_heartbeat()
+        speed = link.read_param("WP_SPEED")
+        if path is None:
+            path = link.download_mission()
+            if len(path) < 2:
+                raise MissionError("the vehicle has no mission (fewer than two waypoints)")
+        frame = frame or LocalFrame(*path[0])
+        core = AutopilotCore(args.mmsi, path, speed, colav, frame, noise, args.mode)
+        with zenoh_options(args).open() as session:
+            node = AutopilotNode(core, link, session, speed)
+            node.take_command(args.arm_timeout)
+            token = session.liveliness().declare_token(keys.alive("autopilot", str(args.mmsi)))
+            log.info("ready: %s mode, %d waypoints, %.1f m/s", core.mode, len(path), speed)
+            try:
+                node.run(lambda: stop)
+            finally:
+                token.undeclare()
+            log.info(
+                "stopped: %d ticks, %d setpoints, %d AIS reports; tracker %s",
+                node.stats.ticks, node.stats.setpoints, node.stats.reports,
+                dict(core.tracker.counters),
+            )  # fmt: skip
+    except (LinkTimeout, CommandRejected, MissionError, OSError) as exc:
+        log.error("%s", exc)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

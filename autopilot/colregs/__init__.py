@@ -1,0 +1,1 @@
+"""Collision risk (CPA/TCPA), encounter classification and the COLREGs behaviours."""

@@ -1,0 +1,136 @@
+"""The autopilot's core, with no sockets: AIS reports in, own state in, a command out.
+
+The node (``autopilot.node``) feeds it from Zenoh and MAVLink; the batch runner
+(``usv_sitl.batch``) calls it directly from a simulation loop. Times are Unix seconds of whatever
+clock the reports and the vehicle share (simulated UTC in SITL, real UTC at sea).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from autopilot.planner import Command, OwnState, Planner
+from autopilot.tracking.filters import Estimate, Measurement, Noise
+from autopilot.tracking.tracker import Tracker
+from usv_wire.geodesy import LocalFrame
+from usv_wire.scenario import Ais, Colav
+from usv_wire.schemas import AisPosition, Decision, Tracks, TrackState
+
+KN = 1852.0 / 3600.0
+
+
+@dataclass(frozen=True, slots=True)
+class OwnFix:
+    """The vehicle's own state as its telemetry gives it."""
+
+    t_s: float
+    lat_deg: float
+    lon_deg: float
+    course_deg: float
+    speed_m_s: float
+
+
+class AutopilotCore:
+    def __init__(
+        self,
+        mmsi: int,
+        path_latlon: list[tuple[float, float]],
+        planned_speed_m_s: float,
+        colav: Colav,
+        frame: LocalFrame,
+        noise: Noise | None = None,
+        mode: str | None = None,
+    ) -> None:
+        self.mmsi = mmsi
+        self.frame = frame
+        self.colav = colav
+        self.tracker = Tracker(mmsi, colav.filter, noise)
+        path = [frame.to_local(lat, lon) for lat, lon in path_latlon]
+        self.planner = Planner(colav, path, planned_speed_m_s, mode)
+        self.mode = self.planner.mode
+        self.last_command: Command | None = None
+        self.last_risk = False
+
+    def measurement(self, report: AisPosition) -> Measurement:
+        north, east = self.frame.to_local(report.lat_deg, report.lon_deg)
+        sog = report.sog_kn * KN if report.sog_kn is not None else None
+        cog = math.radians(report.cog_deg) if report.cog_deg is not None else None
+        heading = math.radians(report.heading_deg) if report.heading_deg is not None else None
+        return Measurement(report.t_s, north, east, sog, cog, heading)
+
+    def on_report(self, report: AisPosition) -> str:
+        """Track the report; returns what the tracker did with it."""
+        return self.tracker.update(report.mmsi, self.measurement(report))
+
+    def tick(self, fix: OwnFix) -> Command:
+        self.tracker.step(fix.t_s)
+        north, east = self.frame.to_local(fix.lat_deg, fix.lon_deg)
+        own = OwnState(fix.t_s, north, east, math.radians(fix.course_deg), fix.speed_m_s)
+        command = self.planner.tick(own, self.estimates())
+        self.last_command = command
+        return command
+
+    def estimates(self) -> dict[int, Estimate]:
+        return {mmsi: track.estimate() for mmsi, track in self.tracker.tracks.items()}
+
+    def tracks_message(self, t_s: float) -> Tracks:
+        states = []
+        for mmsi, track in sorted(self.tracker.tracks.items()):
+            est = track.estimate()
+            lat, lon = self.frame.to_geodetic(est.north_m, est.east_m)
+            states.append(
+                TrackState(
+                    mmsi=mmsi,
+                    north_m=est.north_m,
+                    east_m=est.east_m,
+                    lat_deg=lat,
+                    lon_deg=lon,
+                    sog_m_s=est.sog_m_s,
+                    cog_deg=math.degrees(est.cog_rad),
+                    pos_sigma_m=est.pos_sigma_m,
+                    age_s=track.age_s(t_s),
+                    reports=track.reports,
+                )
+            )
+        return Tracks(t_s=t_s, mmsi=self.mmsi, tracks=states)
+
+    def decision_message(self, t_s: float, command: Command) -> Decision:
+        return Decision(
+            t_s=t_s,
+            mmsi=self.mmsi,
+            mode=self.mode,
+            behaviour=command.behaviour,
+            heading_cmd_deg=math.degrees(command.course_rad) % 360.0,
+            speed_cmd_m_s=command.speed_m_s,
+            target_mmsi=command.target_mmsi,
+            situation=command.situation,
+            dcpa_m=command.dcpa_m,
+            tcpa_s=command.tcpa_s,
+            range_m=command.range_m,
+            reason=command.reason,
+            cross_track_m=command.cross_track_m,
+        )
+
+
+def decision_changed(before: Decision | None, after: Decision) -> bool:
+    """A decision worth a line: new behaviour, target or situation, or a new command."""
+    if before is None:
+        return True
+    return (
+        before.behaviour != after.behaviour
+        or before.target_mmsi != after.target_mmsi
+        or before.situation != after.situation
+        or abs((after.heading_cmd_deg - before.heading_cmd_deg + 180.0) % 360.0 - 180.0) > 2.0
+        or abs(after.speed_cmd_m_s - before.speed_cmd_m_s) > 0.2
+    )
+
+
+def noise_for(ais: Ais) -> Noise:
+    """The filters' measurement noise, from what the scenario says the transponders do (with
+    floors: quantisation and unmodelled errors never vanish)."""
+    return Noise(
+        position_m=max(ais.position_sigma_m, 1.0),
+        sog_m_s=max(ais.sog_sigma_kn, 0.05) * KN,
+        cog_rad=math.radians(max(ais.cog_sigma_deg, 0.5)),
+    )

@@ -1,0 +1,158 @@
+"""The companion-computer process: AIS from Zenoh and the vehicle over MAVLink, wired to the core.
+
+Start-up: wait for the boat, ask for its telemetry, read WP_SPEED, switch to GUIDED, arm. Then
+every 0.25 s of vehicle time (and at once after every AIS report, so a report that raises the
+risk is answered without waiting) run the planner and stream the course and speed setpoint.
+
+Pilot in command: when a ground station takes the vehicle out of GUIDED the node stops
+commanding, says so, keeps tracking, and resumes when the vehicle is back in GUIDED. When the
+vehicle's heartbeat stops (it restarted) the node says so, waits for it and sets it up again.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import zenoh
+
+from autopilot.core import AutopilotCore, OwnFix, decision_changed
+from autopilot.link import GUIDED, HOLD, VehicleLink
+from usv_wire import keys
+from usv_wire.schemas import AisPosition, Codec, Decision
+
+log = logging.getLogger(__name__)
+
+TICK_S = 0.25
+TRACKS_PERIOD_S = 1.0
+AIS_VESSEL_PERIOD_S = 2.0
+LINK_LOST_S = 3.0
+
+
+@dataclass
+class NodeStats:
+    ticks: int = 0
+    setpoints: int = 0
+    reports: int = 0
+    reconnects: int = 0
+
+
+class AutopilotNode:
+    def __init__(
+        self, core: AutopilotCore, link: VehicleLink, session: zenoh.Session, speed_m_s: float
+    ) -> None:
+        self.core = core
+        self.link = link
+        self.session = session
+        self.speed = speed_m_s
+        self.stats = NodeStats()
+        self._reports = session.declare_subscriber(
+            keys.AIS_POSITION_ALL, zenoh.handlers.FifoChannel(10_000)
+        )
+        self._codec = Codec(AisPosition)
+        self._tracks_pub = session.declare_publisher(keys.usv_tracks(core.mmsi))
+        self._decision_pub = session.declare_publisher(keys.usv_decision(core.mmsi))
+        self._last_decision: Decision | None = None
+        self._next_tick = self._next_tracks = self._next_ais = self._next_heartbeat = 0.0
+        self._commanding = False
+        self.finished = False
+
+    # -- set-up ---------------------------------------------------------------------------------
+
+    def take_command(self, arm_timeout_s: float = 60.0) -> None:
+        """Ask for telemetry, switch to GUIDED and arm (retrying while pre-arm checks refuse)."""
+        link = self.link
+        link.request_streams()
+        link.pump(0.2)
+        while link.state.utc_s is None:  # SYSTEM_TIME gives the vehicle's clock
+            link.pump(0.05)
+        link.set_mode(GUIDED)
+        link.arm(arm_timeout_s)
+        self._commanding = True
+        log.info("vehicle %d in GUIDED and armed: commanding", link.state.system_id)
+
+    # -- the loop -------------------------------------------------------------------------------
+
+    def run(self, should_stop: Callable[[], bool]) -> None:
+        while not should_stop():
+            self.link.poll()
+            if self.link.heartbeat_age_s() > LINK_LOST_S:
+                self._reconnect(should_stop)
+                continue
+            now = self.link.state.utc_s
+            if now is None:
+                time.sleep(0.002)
+                continue
+            if now >= self._next_heartbeat:
+                self.link.send_heartbeat()
+                self._next_heartbeat = now + 1.0
+            fresh = self._take_reports()
+            if fresh or now >= self._next_tick:
+                self.tick(now)
+                self._next_tick = max(self._next_tick + TICK_S, now) if now >= self._next_tick else self._next_tick
+            time.sleep(0.001)
+
+    def _take_reports(self) -> int:
+        n = 0
+        while (sample := self._reports.try_recv()) is not None:
+            report = self._codec.decode(sample.payload.to_bytes())
+            if report is not None:
+                self.core.on_report(report)
+                n += 1
+        self.stats.reports += n
+        return n
+
+    def tick(self, now: float) -> None:
+        s = self.link.state
+        if math.isnan(s.lat_deg) or math.isnan(s.course_deg):
+            return
+        self.stats.ticks += 1
+        in_guided = s.mode == GUIDED
+        if self._commanding and not in_guided:
+            log.warning("vehicle switched to mode %d by someone else: not commanding", s.mode)
+            self._commanding = False
+        elif not self._commanding and in_guided and not self.finished:
+            log.info("vehicle back in GUIDED: commanding again")
+            self._commanding = True
+        fix = OwnFix(now, s.lat_deg, s.lon_deg, s.course_deg, s.speed_m_s)
+        command = self.core.tick(fix)
+        if self._commanding and not self.finished:
+            if command.finished:
+                log.info("last waypoint reached: HOLD")
+                self.finished = True
+                self._commanding = False
+                self.link.set_mode(HOLD)
+            else:
+                self.link.send_course_speed(math.degrees(command.course_rad), command.speed_m_s)
+                self.stats.setpoints += 1
+        self._publish(now, command)
+
+    def _publish(self, now: float, command) -> None:  # type: ignore[no-untyped-def]
+        decision = self.core.decision_message(now, command)
+        if decision_changed(self._last_decision, decision):
+            self._decision_pub.put(Codec.encode(decision))
+            self._last_decision = decision
+            log.info("%s: %s", decision.behaviour, decision.reason)
+        if now >= self._next_tracks:
+            self._tracks_pub.put(Codec.encode(self.core.tracks_message(now)))
+            self._next_tracks = now + TRACKS_PERIOD_S
+        if now >= self._next_ais:
+            for t in self.core.tracks_message(now).tracks:
+                self.link.send_ais_vessel(t.mmsi, t.lat_deg, t.lon_deg, t.cog_deg, t.sog_m_s)
+            self._next_ais = now + AIS_VESSEL_PERIOD_S
+
+    def _reconnect(self, should_stop: Callable[[], bool]) -> None:
+        log.warning("no heartbeat from the vehicle for %.0f s: waiting for it", LINK_LOST_S)
+        self._commanding = False
+        while not should_stop():
+            try:
+                self.link.wait_heartbeat(timeout_s=5.0)
+            except TimeoutError:
+                continue
+            self.stats.reconnects += 1
+            if not self.finished:
+                self.take_command()
+            return

@@ -1,0 +1,1 @@
+"""One track per MMSI from AIS reports: initiate, predict, gate, update, delete."""

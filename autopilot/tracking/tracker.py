@@ -1,0 +1,149 @@
+"""The tracker step: every report initiates or updates its MMSI's track; every planner tick
+predicts all tracks to the tick's time and deletes the silent ones. Time comes from the reports
+(their receive time) and from the planner, never from a clock.
+
+* Late reports (older than the track's time but not than its last report) are applied by going
+  back to the filter as it was at its last report; reports older than that are counted and
+  dropped (``out_of_order``).
+* Gating: a report is physically impossible, and dropped (``gated``), when it implies a speed
+  over ``MAX_SPEED_M_S`` from the last accepted report, or lies further from the prediction than
+  ``100 m + 4 sigma + a_max dt^2 / 2``. Three gated reports in a row that agree with each other
+  mean the ship really is there: the track is started again from them (``reinitiated``).
+* Deletion: no report for ``SILENCE_S`` = 400 s. A ship at anchor reports every 3 min, so one
+  lost report must not drop it: twice the 180 s interval, plus margin.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+
+from autopilot.tracking.filters import (
+    Estimate,
+    Measurement,
+    Noise,
+    TrackFilter,
+    make_filter,
+    snapshot,
+)
+
+log = logging.getLogger(__name__)
+
+SILENCE_S = 400.0
+MAX_SPEED_M_S = 30.0  # 58 kn: faster than any ship in the scenarios, slower than a spoofed jump
+MAX_ACCEL_M_S2 = 0.1
+REINITIATE_AFTER = 3
+
+
+@dataclass
+class Track:
+    mmsi: int
+    filter: TrackFilter
+    t_s: float  # the filter's time
+    last_report_s: float
+    last_report_ne: tuple[float, float]
+    at_last_report: TrackFilter
+    reports: int = 1
+    gated: list[Measurement] = field(default_factory=list)
+
+    def predict_to(self, t_s: float) -> None:
+        if t_s > self.t_s:
+            self.filter.predict(t_s - self.t_s)
+            self.t_s = t_s
+
+    def estimate(self) -> Estimate:
+        return self.filter.estimate()
+
+    def age_s(self, t_s: float) -> float:
+        return t_s - self.last_report_s
+
+
+class Tracker:
+    def __init__(self, own_mmsi: int, kind: str = "imm", noise: Noise | None = None) -> None:
+        self.own_mmsi = own_mmsi
+        self.kind = kind
+        self.noise = noise or Noise()
+        self.tracks: dict[int, Track] = {}
+        self.counters: Counter[str] = Counter()
+
+    # -- the steps -------------------------------------------------------------------------
+
+    def initiate(self, mmsi: int, m: Measurement) -> Track:
+        f = make_filter(self.kind, m, self.noise)
+        track = Track(mmsi, f, m.t_s, m.t_s, (m.north_m, m.east_m), snapshot(f))
+        self.tracks[mmsi] = track
+        self.counters["initiated"] += 1
+        return track
+
+    def impossible(self, track: Track, m: Measurement) -> bool:
+        dt = max(m.t_s - track.last_report_s, 1e-3)
+        jump = math.hypot(m.north_m - track.last_report_ne[0], m.east_m - track.last_report_ne[1])
+        if jump / dt > MAX_SPEED_M_S and jump > 100.0:
+            return True
+        est = track.estimate()
+        miss = math.hypot(m.north_m - est.north_m, m.east_m - est.east_m)
+        return miss > 100.0 + 4.0 * est.pos_sigma_m + 0.5 * MAX_ACCEL_M_S2 * dt * dt
+
+    def update(self, mmsi: int, m: Measurement) -> str:
+        """Apply one report; returns what happened to it (for counters and tests)."""
+        if mmsi == self.own_mmsi:
+            self.counters["own_ship"] += 1
+            return "own_ship"
+        track = self.tracks.get(mmsi)
+        if track is None:
+            self.initiate(mmsi, m)
+            return "initiated"
+        if m.t_s < track.last_report_s:
+            self.counters["out_of_order"] += 1
+            return "out_of_order"
+        if m.t_s < track.t_s:  # late: go back to the filter at its last report
+            track.filter = snapshot(track.at_last_report)
+            track.t_s = track.last_report_s
+            self.counters["late"] += 1
+        track.predict_to(m.t_s)
+        if self.impossible(track, m):
+            return self._gate(track, m)
+        track.gated.clear()
+        track.filter.update(m)
+        track.last_report_s = m.t_s
+        track.last_report_ne = (m.north_m, m.east_m)
+        track.at_last_report = snapshot(track.filter)
+        track.reports += 1
+        self.counters["updated"] += 1
+        return "updated"
+
+    def _gate(self, track: Track, m: Measurement) -> str:
+        self.counters["gated"] += 1
+        if self.counters["gated"] == 1:
+            log.warning("report of %d gated out: impossible jump", track.mmsi)
+        previous = track.gated[-1] if track.gated else None
+        track.gated.append(m)
+        consistent = previous is not None and (
+            math.hypot(m.north_m - previous.north_m, m.east_m - previous.east_m)
+            <= MAX_SPEED_M_S * max(m.t_s - previous.t_s, 1.0)
+        )
+        if not consistent:
+            track.gated = [m]
+        if len(track.gated) >= REINITIATE_AFTER:
+            self.initiate(track.mmsi, m)
+            self.counters["reinitiated"] += 1
+            return "reinitiated"
+        return "gated"
+
+    def predict_all(self, t_s: float) -> None:
+        for track in self.tracks.values():
+            track.predict_to(t_s)
+
+    def delete_silent(self, t_s: float) -> list[int]:
+        gone = [mmsi for mmsi, tr in self.tracks.items() if tr.age_s(t_s) > SILENCE_S]
+        for mmsi in gone:
+            del self.tracks[mmsi]
+            self.counters["deleted"] += 1
+        return gone
+
+    def step(self, t_s: float) -> None:
+        """The planner's tick: delete the silent, predict the rest to ``t_s``."""
+        self.delete_silent(t_s)
+        self.predict_all(t_s)

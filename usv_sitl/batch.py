@@ -1,0 +1,93 @@
+"""The same cores in one process, with no sockets and a virtual clock: world, transponders,
+decoder, autopilot. For fast batch evaluation; a run differs from the three-process one only in
+its adapters (no MAVLink: the command goes straight to the firmware's GUIDED setpoint, and the
+own state comes from the same quantities the telemetry carries)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ais_gateway.nmea import AisDecoder
+from ais_gateway.transponder import TransponderBank
+from autopilot.core import AutopilotCore, OwnFix, decision_changed, noise_for
+from autopilot.mission import from_scenario
+from sitl_plant.vehicle.firmware import Mode
+from sitl_plant.world import World
+from usv_wire.geodesy import LocalFrame
+from usv_wire.scenario import Scenario
+from usv_wire.schemas import AisPosition, Decision, NmeaSample, Tracks, Truth
+
+PLANNER_PERIOD_S = 0.25  # 4 Hz
+TRUTH_RECORD_PERIOD_S = 1.0
+
+
+@dataclass
+class BatchRecord:
+    truth: list[Truth] = field(default_factory=list)
+    tracks: list[Tracks] = field(default_factory=list)
+    decisions: list[Decision] = field(default_factory=list)
+    nmea: list[NmeaSample] = field(default_factory=list)
+    reports: list[AisPosition] = field(default_factory=list)
+    arrived: bool = False
+    sim_s: float = 0.0
+
+
+def run(scenario: Scenario, mode: str | None = None, record_truth: bool = True) -> BatchRecord:
+    world = World(scenario)
+    own = world.vessels[0]
+    assert own.firmware is not None
+    fw = own.firmware
+    frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
+    own_spec = scenario.own_ships[0]
+    core = AutopilotCore(
+        own.mmsi, from_scenario(scenario, own.mmsi), own_spec.speed_m_s, scenario.colav, frame,
+        noise_for(scenario.ais), mode,
+    )  # fmt: skip
+    bank = TransponderBank(scenario.ais, scenario.seed)
+    decoder = AisDecoder("sim")
+    rec = BatchRecord()
+    next_tick = 0.0
+    next_truth_record = 0.0
+    next_tracks_record = 0.0
+    last_decision: Decision | None = None
+    while world.t_s < scenario.duration_s:
+        world.step()
+        t = world.t_s
+        if fw.mode is Mode.MANUAL and fw.boot_complete(t):
+            fw.set_mode(Mode.GUIDED, t)
+            fw.arm(t)
+        truths = world.truth()
+        if record_truth and t + 1e-9 >= next_truth_record:
+            rec.truth.extend(truths)
+            next_truth_record += TRUTH_RECORD_PERIOD_S
+        tick_now = t + 1e-9 >= next_tick
+        for tr in truths:
+            for sentence in bank.observe(tr):
+                for out in decoder.feed(sentence, tr.utc_s):
+                    if isinstance(out, NmeaSample):
+                        rec.nmea.append(out)
+                    elif isinstance(out, AisPosition):
+                        rec.reports.append(out)
+                        core.on_report(out)
+                        tick_now = True
+        if not tick_now:
+            continue
+        next_tick = max(next_tick, t) + PLANNER_PERIOD_S if t + 1e-9 >= next_tick else next_tick
+        me = truths[0]
+        fix = OwnFix(me.utc_s, me.lat_deg, me.lon_deg, me.cog_deg, me.sog_m_s)
+        command = core.tick(fix)
+        if command.finished:
+            fw.set_mode(Mode.HOLD, t)
+            rec.arrived = True
+            rec.decisions.append(core.decision_message(fix.t_s, command))
+            break
+        fw.set_guided_heading(command.course_rad, command.speed_m_s, t)
+        if t + 1e-9 >= next_tracks_record:
+            rec.tracks.append(core.tracks_message(fix.t_s))
+            next_tracks_record += TRUTH_RECORD_PERIOD_S
+        decision = core.decision_message(fix.t_s, command)
+        if decision_changed(last_decision, decision):
+            rec.decisions.append(decision)
+            last_decision = decision
+    rec.sim_s = world.t_s
+    return rec
