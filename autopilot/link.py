@@ -73,7 +73,8 @@ class VehicleState:
 class VehicleLink:
     def __init__(self, url: str, system_id: int = 1) -> None:
         self.url = url
-        self.transport = Transport(url, system_id, COMPANION_COMPONENT)
+        # a vehicle that is still booting gets half a minute to open its port
+        self.transport = Transport(url, system_id, COMPANION_COMPONENT, retries=30)
         self.codec = self.transport.codec
         self.state = VehicleState()
         self.texts: list[str] = []

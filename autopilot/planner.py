@@ -33,7 +33,7 @@ from autopilot.colregs.encounters import (
     classify,
     relative_bearings_deg,
 )
-from autopilot.geometry import velocity, wrap_pi
+from autopilot.geometry import bearing, velocity, wrap_pi
 from autopilot.guidance import LosGuidance
 from autopilot.tracking.filters import Estimate
 from usv_wire.scenario import Colav
@@ -90,6 +90,7 @@ class Manoeuvre:
 @dataclass(frozen=True, slots=True)
 class _Entry:
     own_course: float
+    target_bearing: float
     target_course: float
     target_speed: float
 
@@ -158,7 +159,8 @@ class Planner:
                 self.entries.pop(mmsi, None)
                 continue
             if mmsi not in self.entries:
-                self.entries[mmsi] = _Entry(own.course_rad, v.est.cog_rad, v.est.sog_m_s)
+                bearing_now = bearing(own.ne, (v.est.north_m, v.est.east_m))
+                self.entries[mmsi] = _Entry(own.course_rad, bearing_now, v.est.cog_rad, v.est.sog_m_s)
             latched[mmsi] = situation
         return latched
 
@@ -214,7 +216,9 @@ class Planner:
             return Command(los_course, self.speed, "stand-on",
                            f"Table III, {situation.value}: keep course and speed", **info)  # fmt: skip
         entry = self.entries[nearest]
-        course, behaviour = paper_command(situation, entry.own_course, views[nearest].est, los_course)
+        course, behaviour = paper_command(
+            situation, entry.own_course, entry.target_bearing, views[nearest].est, los_course
+        )
         reason = f"Table III, {situation.value}: {behaviour}"
         self.manoeuvre = Manoeuvre(course, self.speed, behaviour, reason, frozenset({nearest}))
         return Command(course, self.speed, behaviour, reason, **info)

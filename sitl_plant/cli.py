@@ -36,6 +36,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument(
         "--duration", type=float, metavar="S", help="stop after S sim seconds (default: never)"
     )
+    parser.add_argument(
+        "--realtime-until-armed",
+        action="store_true",
+        help="run at 1x until every own ship is armed (a launcher's start-up costs no sim time)",
+    )
     parser.add_argument("--log-level", default="INFO")
     add_zenoh_arguments(parser)
     args = parser.parse_args(argv)
@@ -94,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
             args.speedup,
         )
         try:
-            stats = plant.run(args.duration, lambda: stop)
+            stats = plant.run(args.duration, lambda: stop, args.realtime_until_armed)
         finally:
             token.undeclare()
             plant.close()

@@ -95,9 +95,22 @@ class Plant:
         for links in self.links:
             self.stats.mavlink_in += links.poll(t)
 
-    def run(self, duration_s: float | None, should_stop: Callable[[], bool]) -> PlantStats:
-        """Hold ``speedup`` until ``duration_s`` of sim time or ``should_stop()``."""
+    def _all_armed(self) -> bool:
+        return all(e.firmware.armed for e in self.endpoints)
+
+    def run(
+        self,
+        duration_s: float | None,
+        should_stop: Callable[[], bool],
+        realtime_until_armed: bool = False,
+    ) -> PlantStats:
+        """Hold ``speedup`` until ``duration_s`` of sim time or ``should_stop()``.
+
+        ``realtime_until_armed``: run at 1x until every own ship is armed, so the seconds a
+        companion takes to connect and set up cost a second of sim time each, not ``speedup``.
+        """
         self.publish_truth()
+        rate = 1.0 if realtime_until_armed and not self._all_armed() else self.speedup
         wall0 = time.monotonic()
         sim0 = self.world.t_s
         last_report = wall0
@@ -107,10 +120,14 @@ class Plant:
             if duration_s is not None and self.world.t_s >= duration_s - 1e-9:
                 break
             now = time.monotonic()
-            target = sim0 + (now - wall0) * self.speedup
-            lag_wall = (target - self.world.t_s) / self.speedup
+            if rate != self.speedup and self._all_armed():
+                rate, wall0, sim0 = self.speedup, now, self.world.t_s
+                last_report, report_sim = now, sim0
+                log.info("armed at %.1f s of sim time: running at %.0fx", sim0, rate)
+            target = sim0 + (now - wall0) * rate
+            lag_wall = (target - self.world.t_s) / rate
             if lag_wall > MAX_LAG_WALL_S:
-                slip = target - self.world.t_s - MAX_LAG_WALL_S * self.speedup
+                slip = target - self.world.t_s - MAX_LAG_WALL_S * rate
                 sim0 -= slip
                 self.stats.slipped_s += slip
                 target -= slip
@@ -121,12 +138,10 @@ class Plant:
             self.poll_links()
             if now - last_report >= REPORT_PERIOD_WALL_S:
                 ratio = (self.world.t_s - report_sim) / (now - last_report)
-                if ratio < 0.95 * self.speedup:
-                    log.warning(
-                        "falling behind: achieved %.1fx of the requested %.1fx", ratio, self.speedup
-                    )
+                if ratio < 0.95 * rate:
+                    log.warning("falling behind: achieved %.1fx of the requested %.1fx", ratio, rate)
                 last_report, report_sim = now, self.world.t_s
-            next_step_wall = wall0 + (self.world.t_s + dt - sim0) / self.speedup
+            next_step_wall = wall0 + (self.world.t_s + dt - sim0) / rate
             timeout = max(0.0, next_step_wall - time.monotonic())
             if timeout > 0:
                 self._wait(timeout)

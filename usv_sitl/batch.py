@@ -5,8 +5,10 @@ own state comes from the same quantities the telemetry carries)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from pathlib import Path
 
+from ais_gateway.gateway import tagged_line
 from ais_gateway.nmea import AisDecoder
 from ais_gateway.transponder import TransponderBank
 from autopilot.core import AutopilotCore, OwnFix, decision_changed, noise_for
@@ -15,24 +17,22 @@ from sitl_plant.vehicle.firmware import Mode
 from sitl_plant.world import World
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Scenario
-from usv_wire.schemas import AisPosition, Decision, NmeaSample, Tracks, Truth
+from usv_sitl.record import RecordWriter
+from usv_wire.schemas import AisPosition, Decision, NmeaSample
 
 PLANNER_PERIOD_S = 0.25  # 4 Hz
-TRUTH_RECORD_PERIOD_S = 1.0
+TRACKS_PERIOD_S = 1.0
 
 
 @dataclass
-class BatchRecord:
-    truth: list[Truth] = field(default_factory=list)
-    tracks: list[Tracks] = field(default_factory=list)
-    decisions: list[Decision] = field(default_factory=list)
-    nmea: list[NmeaSample] = field(default_factory=list)
-    reports: list[AisPosition] = field(default_factory=list)
+class BatchResult:
     arrived: bool = False
     sim_s: float = 0.0
+    reports: int = 0
 
 
-def run(scenario: Scenario, mode: str | None = None, record_truth: bool = True) -> BatchRecord:
+def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
+    """Run the scenario to its end (or arrival) and write the run folder to ``out``."""
     world = World(scenario)
     own = world.vessels[0]
     assert own.firmware is not None
@@ -45,9 +45,10 @@ def run(scenario: Scenario, mode: str | None = None, record_truth: bool = True) 
     )  # fmt: skip
     bank = TransponderBank(scenario.ais, scenario.seed)
     decoder = AisDecoder("sim")
-    rec = BatchRecord()
+    writer = RecordWriter(out, frame, scenario.start_unix_s)
+    nmea = open(out / "ais.nmea", "w", encoding="ascii")  # noqa: SIM115 - closed below
+    result = BatchResult()
     next_tick = 0.0
-    next_truth_record = 0.0
     next_tracks_record = 0.0
     last_decision: Decision | None = None
     while world.t_s < scenario.duration_s:
@@ -57,18 +58,17 @@ def run(scenario: Scenario, mode: str | None = None, record_truth: bool = True) 
             fw.set_mode(Mode.GUIDED, t)
             fw.arm(t)
         truths = world.truth()
-        if record_truth and t + 1e-9 >= next_truth_record:
-            rec.truth.extend(truths)
-            next_truth_record += TRUTH_RECORD_PERIOD_S
+        for tr in truths:
+            writer.truth(tr)
         tick_now = t + 1e-9 >= next_tick
         for tr in truths:
             for sentence in bank.observe(tr):
-                for out in decoder.feed(sentence, tr.utc_s):
-                    if isinstance(out, NmeaSample):
-                        rec.nmea.append(out)
-                    elif isinstance(out, AisPosition):
-                        rec.reports.append(out)
-                        core.on_report(out)
+                for item in decoder.feed(sentence, tr.utc_s):
+                    if isinstance(item, NmeaSample):
+                        nmea.write(tagged_line(item))
+                    elif isinstance(item, AisPosition):
+                        result.reports += 1
+                        core.on_report(item)
                         tick_now = True
         if not tick_now:
             continue
@@ -76,18 +76,19 @@ def run(scenario: Scenario, mode: str | None = None, record_truth: bool = True) 
         me = truths[0]
         fix = OwnFix(me.utc_s, me.lat_deg, me.lon_deg, me.cog_deg, me.sog_m_s)
         command = core.tick(fix)
+        decision = core.decision_message(fix.t_s, command)
+        if decision_changed(last_decision, decision):
+            writer.decision(decision)
+            last_decision = decision
         if command.finished:
             fw.set_mode(Mode.HOLD, t)
-            rec.arrived = True
-            rec.decisions.append(core.decision_message(fix.t_s, command))
+            result.arrived = True
             break
         fw.set_guided_heading(command.course_rad, command.speed_m_s, t)
         if t + 1e-9 >= next_tracks_record:
-            rec.tracks.append(core.tracks_message(fix.t_s))
-            next_tracks_record += TRUTH_RECORD_PERIOD_S
-        decision = core.decision_message(fix.t_s, command)
-        if decision_changed(last_decision, decision):
-            rec.decisions.append(decision)
-            last_decision = decision
-    rec.sim_s = world.t_s
-    return rec
+            writer.tracks(core.tracks_message(fix.t_s))
+            next_tracks_record += TRACKS_PERIOD_S
+    writer.close()
+    nmea.close()
+    result.sim_s = world.t_s
+    return result

@@ -43,10 +43,14 @@ class Transport:
     Bad bytes and messages of other dialects never raise; they are counted in ``bad_data``.
     """
 
-    def __init__(self, url: str, system_id: int, component_id: int) -> None:
+    def __init__(self, url: str, system_id: int, component_id: int, retries: int = 3) -> None:
         self.url = url
         self._conn = mavutil.mavlink_connection(
-            url, source_system=system_id, source_component=component_id, autoreconnect=True
+            url,
+            source_system=system_id,
+            source_component=component_id,
+            autoreconnect=True,
+            retries=retries,
         )
         self.codec = new_codec(system_id, component_id)
         self.bad_data = 0

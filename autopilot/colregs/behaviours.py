@@ -57,12 +57,21 @@ def separation(
 def paper_command(
     situation: Situation,
     course_at_entry: float,
+    bearing_at_entry: float,
     target: Estimate,
     los_course: float,
 ) -> tuple[float, str]:
-    """Table III: the commanded course (held from the start of the encounter) and its name."""
-    if situation in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY):
+    """Table III: the commanded course (held from the start of the encounter) and its name.
+
+    Head-on: 30 deg to starboard of the course. Crossing from right, "turn right 30 deg based on
+    alpha to bypass the obstacle ship on her stern": 30 deg to starboard of the target's bearing
+    (``course + alpha + 30``), which passes astern of it. Overtaking: 30 deg away from the side
+    the target heads to.
+    """
+    if situation is Situation.HEAD_ON:
         return wrap_2pi(course_at_entry + PAPER_TURN_RAD), "turn-starboard-30"
+    if situation is Situation.CROSSING_GIVE_WAY:
+        return wrap_2pi(bearing_at_entry + PAPER_TURN_RAD), "turn-starboard-alpha-30"
     if situation is Situation.OVERTAKING:
         # 30 deg opposite to the target's heading: it points right of us -> we turn left
         side = -1.0 if wrap_pi(target.cog_rad - course_at_entry) > 0.0 else 1.0

@@ -1,0 +1,98 @@
+"""``usv-sitl``: run a scenario through the three processes (or their cores in one process),
+record it, score it, draw it."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+import time
+from pathlib import Path
+
+from usv_sitl import batch, launcher
+from usv_sitl.processes import ProcessDied
+from usv_wire.scenario import ScenarioError, load
+
+log = logging.getLogger("usv-sitl")
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="usv-sitl", description=__doc__)
+    parser.add_argument("--log-level", default="INFO")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, what in (("run", "three real processes on loopback"),
+                       ("batch", "the same cores in one process, no sockets")):  # fmt: skip
+        p = sub.add_parser(name, help=what)
+        p.add_argument("scenario", type=Path)
+        p.add_argument("--out", type=Path, help="run folder (default runs/<name>-<mode>)")
+        p.add_argument("--mode", choices=["paper", "colregs"])
+        if name == "run":
+            p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
+    for name in ("score", "report"):
+        p = sub.add_parser(name, help=f"recompute summary.json and report.png of a run folder")
+        p.add_argument("folder", type=Path)
+    return parser.parse_args(argv)
+
+
+def _print_summary(folder: Path, summary: dict) -> None:
+    c = summary["colregs_compliant"]
+    lines = [
+        f"run folder: {folder}",
+        f"collisions {summary['collisions']}, near misses {summary['near_misses']}, "
+        f"min separation {summary['min_separation_m']} m, COLREGs compliant {c['count']}/{c['total']}",
+    ]
+    lines += [f"  {e['target_mmsi']}: min {e['min_separation_m']} m: {e['verdict']}"
+              for e in summary["encounters"]]  # fmt: skip
+    p, t = summary["path"], summary["tracking"]
+    lines.append(f"path: max XTE {p['max_cross_track_m']} m, extra {p['extra_distance_m']} m, "
+                 f"arrival {p['arrival_t_s']} s")  # fmt: skip
+    lines.append(f"tracking RMS in waiting periods: KF {t['track_waiting_rms_m']} m, "
+                 f"last-report hold {t['last_report_hold_waiting_rms_m']} m")  # fmt: skip
+    lines.append(f"picture: {folder / 'report.png'}")
+    sys.stdout.write("\n".join(lines) + "\n")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    logging.basicConfig(level=args.log_level.upper(), format="%(asctime)s %(name)s %(message)s")
+    if args.command in ("score", "report"):
+        if not (args.folder / "scenario.toml").exists():
+            log.error("%s: not a run folder (no scenario.toml)", args.folder)
+            return 2
+        summary = launcher.score_folder(args.folder)
+        _print_summary(args.folder, summary)
+        return 0
+    try:
+        scenario = load(args.scenario)
+    except ScenarioError as exc:
+        log.error("%s", exc)
+        return 2
+    mode = args.mode or scenario.colav.mode
+    out = args.out or Path("runs") / f"{scenario.name}-{mode}-{args.command}"
+    if args.command == "batch":
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "scenario.toml").write_text(args.scenario.read_text())
+        wall0 = time.perf_counter()
+        result = batch.run(scenario, out, mode)
+        wall = time.perf_counter() - wall0
+        log.info("batch: %.0f s of sim time in %.1f s (%.0fx)", result.sim_s, wall, result.sim_s / wall)
+        _print_summary(out, launcher.score_folder(out))
+        return 0
+    if not args.speedup > 0:
+        log.error("--speedup: must be positive")
+        return 2
+    try:
+        outcome = launcher.run(scenario, args.scenario, out, args.speedup, mode)
+    except (ProcessDied, TimeoutError) as exc:
+        log.error("run failed: %s", exc)
+        return 1
+    log.info("%.0f s of sim time in %.0f s of wall time", outcome.sim_s, outcome.wall_s)
+    _print_summary(out, outcome.summary)
+    (out / "outcome.json").write_text(json.dumps({"arrived": outcome.arrived, "sim_s": outcome.sim_s,
+                                                  "wall_s": round(outcome.wall_s, 1)}))  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
