@@ -19,7 +19,7 @@ $(VENV)/.installed-test: pyproject.toml | $(BIN)/activate
 	touch $@ $(VENV)/.installed
 
 demo: $(VENV)/.installed
-	$(BIN)/usv-plant --scenario $(SCENARIO) --speedup 200 --duration 300
+	$(BIN)/usv-sitl run $(SCENARIO) --out runs/demo
 
 lint: $(VENV)/.installed-test
 	$(BIN)/ruff check .

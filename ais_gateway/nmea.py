@@ -134,7 +134,12 @@ class AisDecoder:
             self.counters["other_talker" if "$" in line else "not_nmea"] += 1
             return []
         star = line.find("*", start)
-        if star < 0 or len(line) < star + 3 or line[star + 1] not in HEX or line[star + 2] not in HEX:
+        if (
+            star < 0
+            or len(line) < star + 3
+            or line[star + 1] not in HEX
+            or line[star + 2] not in HEX
+        ):
             self._reject("malformed", line)
             return []
         body = line[start + 1 : star]
@@ -161,7 +166,10 @@ class AisDecoder:
         if count == 1:
             self.counters["sentences"] += 1
             return [sample, *self._decode(payload, fill, t_s, sentence)]
-        return [sample, *self._fragment(sentence, seq_id, channel, count, index, payload, fill, t_s)]
+        return [
+            sample,
+            *self._fragment(sentence, seq_id, channel, count, index, payload, fill, t_s),
+        ]
 
     def _fragment(
         self,
@@ -209,7 +217,7 @@ class AisDecoder:
             return []
         try:
             msg = cls.from_vector(bit_vector(payload.encode("ascii"), fill))
-        except Exception as exc:  # noqa: BLE001 - pyais raises many kinds; none may escape
+        except Exception as exc:
             self._reject(f"undecodable:{type(exc).__name__}", sentence)
             return []
         self.counters[f"accepted_type{msg_type}"] += 1

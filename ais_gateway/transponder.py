@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from pyais import encode_dict
@@ -175,7 +176,7 @@ class TransponderBank:
 
     # -- what is sent -------------------------------------------------------------------------
 
-    def _encode(self, unit: Transponder, data: dict[str, object]) -> list[str]:
+    def _encode(self, unit: Transponder, data: dict[str, Any]) -> list[str]:
         channel = "AB"[self._channel]
         self._channel ^= 1
         kind = "VDO" if unit.own else "VDM"
@@ -194,12 +195,14 @@ class TransponderBank:
         if n.position_sigma_m > 0:
             dn, de = rng.normal(0.0, n.position_sigma_m, 2)
             lat, lon = LocalFrame(lat, lon).to_geodetic(float(dn), float(de))
-        sog = max(sog_kn + float(rng.normal(0.0, n.sog_sigma_kn)) if n.sog_sigma_kn else sog_kn, 0.0)
-        cog = (truth.cog_deg + (float(rng.normal(0.0, n.cog_sigma_deg)) if n.cog_sigma_deg else 0.0))
+        sog = max(
+            sog_kn + float(rng.normal(0.0, n.sog_sigma_kn)) if n.sog_sigma_kn else sog_kn, 0.0
+        )
+        cog = truth.cog_deg + (float(rng.normal(0.0, n.cog_sigma_deg)) if n.cog_sigma_deg else 0.0)
         heading = truth.heading_deg
         if n.heading_sigma_deg:
             heading += float(rng.normal(0.0, n.heading_sigma_deg))
-        data: dict[str, object] = {
+        data: dict[str, Any] = {
             "mmsi": unit.mmsi,
             "lat": quantise(lat, 1.0 / 600000.0),
             "lon": quantise(lon, 1.0 / 600000.0),
@@ -224,7 +227,7 @@ class TransponderBank:
         half_b = max(round(truth.beam_m / 2.0), 1)
         dims = {"to_bow": half_l, "to_stern": half_l, "to_port": half_b, "to_starboard": half_b}
         if unit.ais_class == "A":
-            data: dict[str, object] = {
+            data: dict[str, Any] = {
                 "msg_type": 5,
                 "mmsi": unit.mmsi,
                 "ais_version": 2,

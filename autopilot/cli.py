@@ -81,9 +81,11 @@ def main(argv: list[str] | None = None) -> int:
                 token.undeclare()
             log.info(
                 "stopped: %d ticks, %d setpoints, %d AIS reports; tracker %s",
-                node.stats.ticks, node.stats.setpoints, node.stats.reports,
+                node.stats.ticks,
+                node.stats.setpoints,
+                node.stats.reports,
                 dict(core.tracker.counters),
-            )  # fmt: skip
+            )
     except (LinkTimeout, CommandRejected, MissionError, OSError) as exc:
         log.error("%s", exc)
         return 1

@@ -24,12 +24,13 @@ GUIDED = 15
 HOLD = 4
 VELOCITY_ONLY = 3559
 COMPANION_COMPONENT = mavlink.MAV_COMP_ID_ONBOARD_COMPUTER
+#: What the planner needs at its 4 Hz: position and velocity a little faster than it ticks,
+#: the rest slowly (every message costs parsing on both ends, times the speedup).
 STREAMS_HZ = {
-    mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 10.0,
-    mavlink.MAVLINK_MSG_ID_VFR_HUD: 4.0,
-    mavlink.MAVLINK_MSG_ID_ATTITUDE: 4.0,
-    mavlink.MAVLINK_MSG_ID_SYSTEM_TIME: 2.0,
-    mavlink.MAVLINK_MSG_ID_GPS_RAW_INT: 4.0,
+    mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 5.0,
+    mavlink.MAVLINK_MSG_ID_VFR_HUD: 2.0,
+    mavlink.MAVLINK_MSG_ID_ATTITUDE: 2.0,
+    mavlink.MAVLINK_MSG_ID_SYSTEM_TIME: 1.0,
 }
 BOAT_TYPES = {mavlink.MAV_TYPE_SURFACE_BOAT, mavlink.MAV_TYPE_GROUND_ROVER}
 
@@ -42,7 +43,11 @@ class CommandRejected(RuntimeError):
     """The vehicle answered a command with something other than MAV_RESULT_ACCEPTED."""
 
     def __init__(self, what: str, result: int, detail: str = "") -> None:
-        name = mavlink.enums["MAV_RESULT"][result].name if result in mavlink.enums["MAV_RESULT"] else result
+        name = (
+            mavlink.enums["MAV_RESULT"][result].name
+            if result in mavlink.enums["MAV_RESULT"]
+            else result
+        )
         super().__init__(f"{what}: {name}{': ' + detail if detail else ''}")
         self.result = result
 
@@ -151,16 +156,17 @@ class VehicleLink:
     def send_heartbeat(self) -> None:
         self.transport.send(
             self.codec.heartbeat_encode(
-                mavlink.MAV_TYPE_ONBOARD_CONTROLLER, mavlink.MAV_AUTOPILOT_INVALID, 0, 0,
+                mavlink.MAV_TYPE_ONBOARD_CONTROLLER,
+                mavlink.MAV_AUTOPILOT_INVALID,
+                0,
+                0,
                 mavlink.MAV_STATE_ACTIVE,
             )
-        )  # fmt: skip
+        )
 
     def command(self, command: int, *params: float, timeout_s: float = 3.0) -> int:
         p = [*params, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0][:7]
-        self.transport.send(
-            self.codec.command_long_encode(self.state.system_id, 1, command, 0, *p)
-        )
+        self.transport.send(self.codec.command_long_encode(self.state.system_id, 1, command, 0, *p))
         ack = self._await(
             lambda m: m.get_type() == "COMMAND_ACK" and m.command == command,
             timeout_s,
@@ -196,7 +202,9 @@ class VehicleLink:
         return float(msg.param_value)
 
     def set_mode(self, mode: int) -> None:
-        result = self.command(mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, mode)
+        result = self.command(
+            mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, mode
+        )
         if result != mavlink.MAV_RESULT_ACCEPTED:
             raise CommandRejected(f"set mode {mode}", result)
         self.state.mode = mode  # the next heartbeat will say so too
@@ -210,25 +218,27 @@ class VehicleLink:
                 return
             if time.monotonic() > deadline:
                 reason = self.texts[-1] if self.texts else "no reason given"
-                raise CommandRejected("arm", result, f"still refused after {timeout_s:.0f} s ({reason})")
+                raise CommandRejected(
+                    "arm", result, f"still refused after {timeout_s:.0f} s ({reason})"
+                )
             self.pump(retry_s)
 
     def download_mission(self, timeout_s: float = 5.0) -> list[tuple[float, float]]:
         """The NAV_WAYPOINT items of the vehicle's mission, home (item 0) first."""
         sysid = self.state.system_id
         self.transport.send(self.codec.mission_request_list_encode(sysid, 1, 0))
-        count = self._await(lambda m: m.get_type() == "MISSION_COUNT", timeout_s, "mission count").count
+        count = self._await(
+            lambda m: m.get_type() == "MISSION_COUNT", timeout_s, "mission count"
+        ).count
         points = []
         for seq in range(count):
             self.transport.send(self.codec.mission_request_int_encode(sysid, 1, seq, 0))
-            item = self._await(
-                lambda m, seq=seq: m.get_type() == "MISSION_ITEM_INT" and m.seq == seq,
-                timeout_s,
-                f"mission item {seq}",
-            )
+            item = self._await(_mission_item(seq), timeout_s, f"mission item {seq}")
             if item.command == mavlink.MAV_CMD_NAV_WAYPOINT:
                 points.append((item.x * 1e-7, item.y * 1e-7))
-        self.transport.send(self.codec.mission_ack_encode(sysid, 1, mavlink.MAV_MISSION_ACCEPTED, 0))
+        self.transport.send(
+            self.codec.mission_ack_encode(sysid, 1, mavlink.MAV_MISSION_ACCEPTED, 0)
+        )
         return points
 
     # -- commanding -------------------------------------------------------------------------------
@@ -238,32 +248,70 @@ class VehicleLink:
         c = math.radians(course_deg)
         self.transport.send(
             self.codec.set_position_target_global_int_encode(
-                self.state.boot_ms & 0xFFFFFFFF, self.state.system_id, 1,
-                mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, VELOCITY_ONLY, 0, 0, 0.0,
-                speed_m_s * math.cos(c), speed_m_s * math.sin(c), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                self.state.boot_ms & 0xFFFFFFFF,
+                self.state.system_id,
+                1,
+                mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+                VELOCITY_ONLY,
+                0,
+                0,
+                0.0,
+                speed_m_s * math.cos(c),
+                speed_m_s * math.sin(c),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
             )
-        )  # fmt: skip
+        )
 
     def send_ais_vessel(
-        self, mmsi: int, lat_deg: float, lon_deg: float, cog_deg: float, sog_m_s: float,
+        self,
+        mmsi: int,
+        lat_deg: float,
+        lon_deg: float,
+        cog_deg: float,
+        sog_m_s: float,
         name: str = "",
-    ) -> None:  # fmt: skip
+    ) -> None:
         """What ArduPilot's own AIS driver forwards, so a ground station shows the ship."""
         flags = (
-            mavlink.AIS_FLAGS_POSITION_ACCURACY | mavlink.AIS_FLAGS_VALID_COG
-            | mavlink.AIS_FLAGS_VALID_VELOCITY | mavlink.AIS_FLAGS_VALID_CALLSIGN
+            mavlink.AIS_FLAGS_POSITION_ACCURACY
+            | mavlink.AIS_FLAGS_VALID_COG
+            | mavlink.AIS_FLAGS_VALID_VELOCITY
+            | mavlink.AIS_FLAGS_VALID_CALLSIGN
             | mavlink.AIS_FLAGS_VALID_NAME
-        )  # fmt: skip
+        )
         self.transport.send(
             self.codec.ais_vessel_encode(
-                mmsi, round(lat_deg * 1e7), round(lon_deg * 1e7), round(cog_deg * 100) % 36000,
-                36000, min(round(sog_m_s * 100), 65534), 0, 0, 0, 0, 0, 0, 0,
-                b"", name.encode()[:20], 0, flags,
+                mmsi,
+                round(lat_deg * 1e7),
+                round(lon_deg * 1e7),
+                round(cog_deg * 100) % 36000,
+                36000,
+                min(round(sog_m_s * 100), 65534),
+                0,
+                0,
+                0,
+                0,
+                0,
+                0,
+                0,
+                b"",
+                name.encode()[:20],
+                0,
+                flags,
             )
-        )  # fmt: skip
+        )
 
     def heartbeat_age_s(self) -> float:
         return time.monotonic() - self.state.heartbeat_wall_s
 
     def close(self) -> None:
         self.transport.close()
+
+
+def _mission_item(seq: int) -> Callable[[Message], bool]:
+    return lambda m: m.get_type() == "MISSION_ITEM_INT" and m.seq == seq

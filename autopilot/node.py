@@ -21,6 +21,7 @@ import zenoh
 
 from autopilot.core import AutopilotCore, OwnFix, decision_changed
 from autopilot.link import GUIDED, HOLD, VehicleLink
+from autopilot.planner import Command
 from usv_wire import keys
 from usv_wire.schemas import AisPosition, Codec, Decision
 
@@ -92,7 +93,11 @@ class AutopilotNode:
             fresh = self._take_reports()
             if fresh or now >= self._next_tick:
                 self.tick(now)
-                self._next_tick = max(self._next_tick + TICK_S, now) if now >= self._next_tick else self._next_tick
+                self._next_tick = (
+                    max(self._next_tick + TICK_S, now)
+                    if now >= self._next_tick
+                    else self._next_tick
+                )
             time.sleep(0.001)
 
     def _take_reports(self) -> int:
@@ -130,7 +135,7 @@ class AutopilotNode:
                 self.stats.setpoints += 1
         self._publish(now, command)
 
-    def _publish(self, now: float, command) -> None:  # type: ignore[no-untyped-def]
+    def _publish(self, now: float, command: Command) -> None:
         decision = self.core.decision_message(now, command)
         if decision_changed(self._last_decision, decision):
             self._decision_pub.put(Codec.encode(decision))

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 from autopilot.colregs.behaviours import (
     Candidate,
@@ -115,7 +116,9 @@ class Planner:
         self.mode = mode or colav.mode
         self.speed = planned_speed_m_s
         self.guidance = LosGuidance(path_ne, colav.lookahead_m, colav.acceptance_radius_m)
-        self.latch = EncounterLatch(clear_m=colav.safe_distance_m, drop_m=1.25 * colav.detection_range_m)
+        self.latch = EncounterLatch(
+            clear_m=colav.safe_distance_m, drop_m=1.25 * colav.detection_range_m
+        )
         self.entries: dict[int, _Entry] = {}
         self.manoeuvre: Manoeuvre | None = None
 
@@ -126,7 +129,9 @@ class Planner:
             0.0 < c.tcpa_s < self.c.tcpa_s
         )
 
-    def _views(self, own: OwnState, los_course: float, tracks: dict[int, Estimate]) -> dict[int, _View]:
+    def _views(
+        self, own: OwnState, los_course: float, tracks: dict[int, Estimate]
+    ) -> dict[int, _View]:
         own_v = velocity(own.course_rad, own.speed_m_s)
         path_v = velocity(los_course, self.speed)
         views = {}
@@ -145,22 +150,35 @@ class Planner:
         latched: dict[int, Situation] = {}
         for mmsi, v in views.items():
             now_situation = classify(
-                own.ne, own.course_rad, own.speed_m_s,
-                (v.est.north_m, v.est.east_m), v.est.cog_rad, v.est.sog_m_s,
-            )  # fmt: skip
+                own.ne,
+                own.course_rad,
+                own.speed_m_s,
+                (v.est.north_m, v.est.east_m),
+                v.est.cog_rad,
+                v.est.sog_m_s,
+            )
             beta_t, beta_o = relative_bearings_deg(
                 own.ne, own.course_rad, (v.est.north_m, v.est.east_m), v.est.cog_rad
             )
             situation = self.latch.update(
-                mmsi, own.t_s, v.risk, now_situation, v.now.tcpa_s, v.now.range_m, v.now.closing,
-                beta_t, beta_o,
-            )  # fmt: skip
+                mmsi,
+                own.t_s,
+                v.risk,
+                now_situation,
+                v.now.tcpa_s,
+                v.now.range_m,
+                v.now.closing,
+                beta_t,
+                beta_o,
+            )
             if situation is None:
                 self.entries.pop(mmsi, None)
                 continue
             if mmsi not in self.entries:
                 bearing_now = bearing(own.ne, (v.est.north_m, v.est.east_m))
-                self.entries[mmsi] = _Entry(own.course_rad, bearing_now, v.est.cog_rad, v.est.sog_m_s)
+                self.entries[mmsi] = _Entry(
+                    own.course_rad, bearing_now, v.est.cog_rad, v.est.sog_m_s
+                )
             latched[mmsi] = situation
         return latched
 
@@ -170,8 +188,14 @@ class Planner:
         los = self.guidance.update(own.ne)
         if los.finished:
             self.manoeuvre = None
-            return Command(los.course_rad, 0.0, "finished", "last waypoint reached",
-                           cross_track_m=los.cross_track_m, finished=True)  # fmt: skip
+            return Command(
+                los.course_rad,
+                0.0,
+                "finished",
+                "last waypoint reached",
+                cross_track_m=los.cross_track_m,
+                finished=True,
+            )
         views = self._views(own, los.course_rad, tracks)
         situations = self._situations(own, views)
         if self.mode == "paper":
@@ -180,7 +204,9 @@ class Planner:
             command = self._colregs(own, los.course_rad, views, situations)
         return replace(command, cross_track_m=los.cross_track_m)
 
-    def _describe(self, mmsi: int | None, views: dict[int, _View], situations: dict[int, Situation]):  # type: ignore[no-untyped-def]
+    def _describe(
+        self, mmsi: int | None, views: dict[int, _View], situations: dict[int, Situation]
+    ) -> dict[str, Any]:
         if mmsi is None or mmsi not in views:
             return {}
         v = views[mmsi]
@@ -194,16 +220,24 @@ class Planner:
         }
 
     def _paper(
-        self, own: OwnState, los_course: float, views: dict[int, _View],
+        self,
+        own: OwnState,
+        los_course: float,
+        views: dict[int, _View],
         situations: dict[int, Situation],
-    ) -> Command:  # fmt: skip
+    ) -> Command:
         """Algorithm 1 with Table III: act on the nearest target while its encounter lasts."""
         m = self.manoeuvre
         if m is not None:
             (target,) = m.targets
             if target in situations:
-                return Command(m.course_rad, m.speed_m_s, m.behaviour, m.reason,
-                               **self._describe(target, views, situations))  # fmt: skip
+                return Command(
+                    m.course_rad,
+                    m.speed_m_s,
+                    m.behaviour,
+                    m.reason,
+                    **self._describe(target, views, situations),
+                )
             self.manoeuvre = None
         if not views:
             return Command(los_course, self.speed, "los", "no target in range")
@@ -211,10 +245,17 @@ class Planner:
         situation = situations.get(nearest)
         info = self._describe(nearest, views, situations)
         if situation is None:
-            return Command(los_course, self.speed, "los", "nearest target: no collision risk", **info)
+            return Command(
+                los_course, self.speed, "los", "nearest target: no collision risk", **info
+            )
         if situation.stand_on:
-            return Command(los_course, self.speed, "stand-on",
-                           f"Table III, {situation.value}: keep course and speed", **info)  # fmt: skip
+            return Command(
+                los_course,
+                self.speed,
+                "stand-on",
+                f"Table III, {situation.value}: keep course and speed",
+                **info,
+            )
         entry = self.entries[nearest]
         course, behaviour = paper_command(
             situation, entry.own_course, entry.target_bearing, views[nearest].est, los_course
@@ -224,9 +265,12 @@ class Planner:
         return Command(course, self.speed, behaviour, reason, **info)
 
     def _colregs(
-        self, own: OwnState, los_course: float, views: dict[int, _View],
+        self,
+        own: OwnState,
+        los_course: float,
+        views: dict[int, _View],
         situations: dict[int, Situation],
-    ) -> Command:  # fmt: skip
+    ) -> Command:
         m = self.manoeuvre
         if m is not None:
             held = self._hold(own, los_course, views, situations, m)
@@ -241,23 +285,42 @@ class Planner:
             return self._escape(own, views, situations, stand_on, critical)
         if stand_on:
             names = ", ".join(f"{t} ({s.value})" for t, s in sorted(stand_on.items()))
-            return Command(los_course, self.speed, "stand-on",
-                           f"rule 17(a)(i): keep course and speed, {names} gives way",
-                           **self._critical(frozenset(stand_on), views, situations))  # fmt: skip
-        return Command(los_course, self.speed, "los", "no collision risk",
-                       **self._critical(frozenset(views), views, situations))  # fmt: skip
+            return Command(
+                los_course,
+                self.speed,
+                "stand-on",
+                f"rule 17(a)(i): keep course and speed, {names} gives way",
+                **self._critical(frozenset(stand_on), views, situations),
+            )
+        return Command(
+            los_course,
+            self.speed,
+            "los",
+            "no collision risk",
+            **self._critical(frozenset(views), views, situations),
+        )
 
     def _hold(
-        self, own: OwnState, los_course: float, views: dict[int, _View],
-        situations: dict[int, Situation], m: Manoeuvre,
-    ) -> Command | None:  # fmt: skip
+        self,
+        own: OwnState,
+        los_course: float,
+        views: dict[int, _View],
+        situations: dict[int, Situation],
+        m: Manoeuvre,
+    ) -> Command | None:
         """Keep, ease or end the manoeuvre in hand; None when it must be planned anew."""
         info = self._critical(m.targets, views, situations)
         path_clear = not any(self._risky(v.path, v.est.pos_sigma_m) for v in views.values())
         if not any(t in situations for t in m.targets) and path_clear:
             self.manoeuvre = None
-            return Command(los_course, self.speed, "resume", "past and clear: every target of "
-                           "the manoeuvre is past, opening and beyond the safe distance", **info)  # fmt: skip
+            return Command(
+                los_course,
+                self.speed,
+                "resume",
+                "past and clear: every target of "
+                "the manoeuvre is past, opening and beyond the safe distance",
+                **info,
+            )
         if set(situations) - m.targets:
             return None  # a new encounter: plan for all of them together
         tracks = {t: v.est for t, v in views.items()}
@@ -280,29 +343,61 @@ class Planner:
         for fraction in EASE_FRACTIONS:
             course = m.course_rad + fraction * delta
             for speed in (self.speed, m.speed_m_s):
-                if separation(own.ne, course, speed, tracks, sigma, horizon) >= self.c.safe_distance_m:
+                if (
+                    separation(own.ne, course, speed, tracks, sigma, horizon)
+                    >= self.c.safe_distance_m
+                ):
                     return replace(m, course_rad=course % math.tau, speed_m_s=speed)
         return m
 
     def _start(
-        self, own: OwnState, cand: Candidate, kind: str, reason: str, views: dict[int, _View],
+        self,
+        own: OwnState,
+        cand: Candidate,
+        kind: str,
+        reason: str,
+        views: dict[int, _View],
         situations: dict[int, Situation],
-    ) -> Command:  # fmt: skip
+    ) -> Command:
         side = 1.0 if cand.turn_rad >= 0 else -1.0
         behaviour = f"{kind}-{'starboard' if side > 0 else 'port'}"
-        self.manoeuvre = Manoeuvre(cand.course_rad, cand.speed_m_s, behaviour, reason,
-                                   frozenset(situations), side, own.t_s, own.t_s + HOLD_S)  # fmt: skip
-        return Command(cand.course_rad, cand.speed_m_s, behaviour, reason,
-                       **self._critical(self.manoeuvre.targets, views, situations))  # fmt: skip
+        self.manoeuvre = Manoeuvre(
+            cand.course_rad,
+            cand.speed_m_s,
+            behaviour,
+            reason,
+            frozenset(situations),
+            side,
+            own.t_s,
+            own.t_s + HOLD_S,
+        )
+        return Command(
+            cand.course_rad,
+            cand.speed_m_s,
+            behaviour,
+            reason,
+            **self._critical(self.manoeuvre.targets, views, situations),
+        )
 
     def _give_way(
-        self, own: OwnState, los_course: float, views: dict[int, _View],
-        situations: dict[int, Situation], give_way: dict[int, Situation],
-    ) -> Command:  # fmt: skip
+        self,
+        own: OwnState,
+        los_course: float,
+        views: dict[int, _View],
+        situations: dict[int, Situation],
+        give_way: dict[int, Situation],
+    ) -> Command:
         tracks = {t: v.est for t, v in views.items()}
-        cand = give_way_search(own.ne, los_course, self.speed, tracks, situations,
-                               self.c.safe_distance_m, self.c.widen_dcpa_by_sigma,
-                               2.0 * self.c.tcpa_s)  # fmt: skip
+        cand = give_way_search(
+            own.ne,
+            los_course,
+            self.speed,
+            tracks,
+            situations,
+            self.c.safe_distance_m,
+            self.c.widen_dcpa_by_sigma,
+            2.0 * self.c.tcpa_s,
+        )
         names = ", ".join(f"{t} ({s.value})" for t, s in sorted(give_way.items()))
         reason = (
             f"give way to {names}: {abs(math.degrees(cand.turn_rad)):.0f} deg to "
@@ -312,18 +407,29 @@ class Planner:
         return self._start(own, cand, "give-way", reason, views, situations)
 
     def _escape(
-        self, own: OwnState, views: dict[int, _View], situations: dict[int, Situation],
-        stand_on: dict[int, Situation], critical: list[int],
-    ) -> Command:  # fmt: skip
+        self,
+        own: OwnState,
+        views: dict[int, _View],
+        situations: dict[int, Situation],
+        stand_on: dict[int, Situation],
+        critical: list[int],
+    ) -> Command:
         tracks = {t: v.est for t, v in views.items()}
         port_side = any(stand_on[t] is Situation.CROSSING_STAND_ON for t in critical)
         starboard_overtaker = any(
             stand_on[t] is Situation.OVERTAKEN and _relative_bearing(own, views[t].est) < math.pi
             for t in critical
         )
-        cand = stand_on_escape(own.ne, own.course_rad, self.speed, tracks, port_side,
-                               starboard_overtaker, self.c.widen_dcpa_by_sigma,
-                               2.0 * self.c.tcpa_s)  # fmt: skip
+        cand = stand_on_escape(
+            own.ne,
+            own.course_rad,
+            self.speed,
+            tracks,
+            port_side,
+            starboard_overtaker,
+            self.c.widen_dcpa_by_sigma,
+            2.0 * self.c.tcpa_s,
+        )
         reason = (
             f"rule 17(a)(ii): {', '.join(map(str, critical))} not giving way and DCPA/TCPA "
             f"critical: {abs(math.degrees(cand.turn_rad)):.0f} deg to "
@@ -335,15 +441,18 @@ class Planner:
         """Rule 17(a)(ii): the give-way vessel is evidently not acting, and it is getting close."""
         entry = self.entries[mmsi]
         acting = abs(wrap_pi(v.est.cog_rad - entry.target_course)) > NOT_ACTING_COURSE_RAD or (
-            abs(v.est.sog_m_s - entry.target_speed) > NOT_ACTING_SPEED_FRACTION * max(entry.target_speed, 0.5)
-        )  # fmt: skip
+            abs(v.est.sog_m_s - entry.target_speed)
+            > NOT_ACTING_SPEED_FRACTION * max(entry.target_speed, 0.5)
+        )
         critical = (
             v.now.dcpa_m - self.c.widen_dcpa_by_sigma * v.est.pos_sigma_m < self.c.stand_on_dcpa_m
             and 0.0 < v.now.tcpa_s < self.c.stand_on_tcpa_s
         )
         return critical and not acting
 
-    def _critical(self, targets: frozenset[int], views: dict[int, _View], situations: dict[int, Situation]):  # type: ignore[no-untyped-def]
+    def _critical(
+        self, targets: frozenset[int], views: dict[int, _View], situations: dict[int, Situation]
+    ) -> dict[str, Any]:
         """Describe the target of ``targets`` whose CPA comes first."""
         ahead = [t for t in targets if t in views]
         if not ahead:
@@ -353,4 +462,6 @@ class Planner:
 
 
 def _relative_bearing(own: OwnState, est: Estimate) -> float:
-    return (math.atan2(est.east_m - own.east_m, est.north_m - own.north_m) - own.course_rad) % math.tau
+    return (
+        math.atan2(est.east_m - own.east_m, est.north_m - own.north_m) - own.course_rad
+    ) % math.tau

@@ -6,7 +6,7 @@ import argparse
 import importlib
 import logging
 
-SUITES = ["plant", "ais"]
+SUITES = ["plant", "ais", "tracking", "batch"]
 
 
 def main() -> None:

@@ -4,6 +4,7 @@ beside pyais's bare ``decode`` of the same sentences in the same run (the practi
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from pyais import decode
@@ -24,13 +25,13 @@ def sentences() -> list[str]:
             if line.startswith("!AIVDM,1,1,"):
                 try:
                     decode(line)
-                except Exception:  # noqa: BLE001, S112 - the baseline needs clean input
+                except Exception:
                     continue
                 out.append(line)
     return out
 
 
-def best_of(repeats: int, run) -> float:  # type: ignore[no-untyped-def]
+def best_of(repeats: int, run: Callable[[], None]) -> float:
     best = float("inf")
     for _ in range(repeats):
         start = time.perf_counter()

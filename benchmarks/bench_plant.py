@@ -83,11 +83,20 @@ def process_speedup(requested: float, sim_s: float) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         log = Path(tmp) / "plant.log"
         argv = [
-            sys.executable, "-m", "sitl_plant.cli", "--scenario", str(SCENARIO),
-            "--speedup", str(requested), "--duration", str(sim_s),
-            "--mavlink", f"tcpin:127.0.0.1:{port}",
-            "--zenoh-listen", f"tcp/127.0.0.1:{free_port()}",
-        ]  # fmt: skip
+            sys.executable,
+            "-m",
+            "sitl_plant.cli",
+            "--scenario",
+            str(SCENARIO),
+            "--speedup",
+            str(requested),
+            "--duration",
+            str(sim_s),
+            "--mavlink",
+            f"tcpin:127.0.0.1:{port}",
+            "--zenoh-listen",
+            f"tcp/127.0.0.1:{free_port()}",
+        ]
         plant = ManagedProcess("usv-plant", argv, log)
         plant.wait_until(lambda: "ready" in plant.tail(), 30.0, "ready")
         client = Client(f"tcp:127.0.0.1:{port}")

@@ -139,7 +139,9 @@ class Plant:
             if now - last_report >= REPORT_PERIOD_WALL_S:
                 ratio = (self.world.t_s - report_sim) / (now - last_report)
                 if ratio < 0.95 * rate:
-                    log.warning("falling behind: achieved %.1fx of the requested %.1fx", ratio, rate)
+                    log.warning(
+                        "falling behind: achieved %.1fx of the requested %.1fx", ratio, rate
+                    )
                 last_report, report_sim = now, self.world.t_s
             next_step_wall = wall0 + (self.world.t_s + dt - sim0) / rate
             timeout = max(0.0, next_step_wall - time.monotonic())

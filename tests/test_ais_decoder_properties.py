@@ -58,6 +58,7 @@ def mutated(draw):
 def test_valid_sentences_around_bad_ones_are_kept(bad_lines, data):
     before = data.draw(st.lists(st.sampled_from(VALID), max_size=4))
     after = data.draw(st.lists(st.sampled_from(VALID), max_size=4))
+
     def key(p: AisPosition) -> tuple:
         return (p.mmsi, p.lat_deg, p.lon_deg, p.sog_kn, p.cog_deg, p.heading_deg)
 

@@ -3,6 +3,7 @@ over the plant's truth, each delivering to a Zenoh subscriber in this (another) 
 
 from __future__ import annotations
 
+import itertools
 import socket
 import sys
 import threading
@@ -27,8 +28,16 @@ FEED = [
 def start_gateway(tmp_path, *args: str) -> tuple[ManagedProcess, str]:
     zport = free_port()
     endpoint = f"tcp/127.0.0.1:{zport}"
-    argv = [sys.executable, "-m", "ais_gateway.cli", *args, "--zenoh-listen", endpoint,
-            "--status-period", "1"]  # fmt: skip
+    argv = [
+        sys.executable,
+        "-m",
+        "ais_gateway.cli",
+        *args,
+        "--zenoh-listen",
+        endpoint,
+        "--status-period",
+        "1",
+    ]
     proc = ManagedProcess("usv-ais", argv, tmp_path / f"ais-{args[0]}.log")
     proc.wait_until(lambda: "ready" in proc.tail(), 30.0, "ready")
     return proc, endpoint
@@ -93,8 +102,18 @@ def test_tcp_source_reconnects_and_delivers(tmp_path):
 def test_sim_source_turns_plant_truth_into_reports(tmp_path):
     plant, _, zport = start_plant(tmp_path, WINDY, speedup=20)
     scenario = tmp_path / "scenario.toml"
-    argv = [sys.executable, "-m", "ais_gateway.cli", "sim", "--scenario", str(scenario),
-            "--zenoh-connect", f"tcp/127.0.0.1:{zport}", "--record", str(tmp_path / "ais.nmea")]  # fmt: skip
+    argv = [
+        sys.executable,
+        "-m",
+        "ais_gateway.cli",
+        "sim",
+        "--scenario",
+        str(scenario),
+        "--zenoh-connect",
+        f"tcp/127.0.0.1:{zport}",
+        "--record",
+        str(tmp_path / "ais.nmea"),
+    ]
     gateway = ManagedProcess("usv-ais", argv, tmp_path / "ais-sim.log")
     probe = Probe(f"tcp/127.0.0.1:{zport}", keys.AIS_POSITION_ALL, AisPosition)
     try:
@@ -103,7 +122,7 @@ def test_sim_source_turns_plant_truth_into_reports(tmp_path):
             lambda items: len({p.mmsi for p in items}) == 2 and len(items) > 20, 60.0
         )
         target = [p for p in probe.items if p.mmsi == 211000009]
-        gaps = [b.t_s - a.t_s for a, b in zip(target, target[1:], strict=False)]
+        gaps = [b.t_s - a.t_s for a, b in itertools.pairwise(target)]
         assert min(gaps) > 3.0  # 8 kn: 10 s, or 3 1/3 s while it turns at 30 s
         own = [p for p in probe.items if p.mmsi == 999000001]
         assert own and all(p.msg_type in (1, 3) for p in own)
@@ -128,8 +147,17 @@ def test_file_replay_of_a_recording(tmp_path, rate):
     record.write_text("".join(lines))
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
-    probe_session_first = [sys.executable, "-m", "ais_gateway.cli", "file", str(record),
-                           "--rate", rate, "--zenoh-listen", endpoint]  # fmt: skip
+    probe_session_first = [
+        sys.executable,
+        "-m",
+        "ais_gateway.cli",
+        "file",
+        str(record),
+        "--rate",
+        rate,
+        "--zenoh-listen",
+        endpoint,
+    ]
     proc = ManagedProcess("usv-ais", probe_session_first, tmp_path / "file.log")
     assert proc.proc.wait(60) == 0
     proc.stop()

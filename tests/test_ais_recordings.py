@@ -43,11 +43,38 @@ EXPECTED = {
         "statics": 21,
     },
     "gpsd_sample.aivdm": {
-        **{f"accepted_type{t}": n for t, n in {
-            1: 4, 2: 1, 3: 1, 4: 4, 5: 3, 6: 13, 7: 3, 8: 18, 9: 2, 10: 2, 11: 1, 12: 7, 13: 1,
-            14: 3, 15: 3, 16: 2, 17: 2, 18: 3, 19: 1, 20: 5, 21: 2, 22: 3, 23: 1, 24: 7, 25: 3,
-            26: 5, 27: 2,
-        }.items()},  # fmt: skip
+        **{
+            f"accepted_type{t}": n
+            for t, n in {
+                1: 4,
+                2: 1,
+                3: 1,
+                4: 4,
+                5: 3,
+                6: 13,
+                7: 3,
+                8: 18,
+                9: 2,
+                10: 2,
+                11: 1,
+                12: 7,
+                13: 1,
+                14: 3,
+                15: 3,
+                16: 2,
+                17: 2,
+                18: 3,
+                19: 1,
+                20: 5,
+                21: 2,
+                22: 3,
+                23: 1,
+                24: 7,
+                25: 3,
+                26: 5,
+                27: 2,
+            }.items()
+        },
         "positions": 10,
         "statics": 10,
     },
@@ -168,7 +195,10 @@ def test_gpsd_sample_fields_match_the_expected_values():
     for sentences, fields in expected_blocks(SHARED_AIS / "gpsd_sample.aivdm"):
         decoder = AisDecoder("t")
         reports = [
-            o for s in sentences for o in decoder.feed(s, 0.0) if isinstance(o, AisPosition | AisStatic)
+            o
+            for s in sentences
+            for o in decoder.feed(s, 0.0)
+            if isinstance(o, AisPosition | AisStatic)
         ]
         if len(reports) != 1:
             continue

@@ -35,9 +35,12 @@ def test_coriolis_terms_do_no_work():
     """The sign fix of eq. 1's sway equation: with no damping and no input, energy is kept."""
     p = TELEMETRON_USV
     nu = (4.0, 0.7, 0.2)
-    undamped = type(p)(**{**{f: getattr(p, f) for f in p.__dataclass_fields__}, **{
-        k: 0.0 for k in ("d_u", "d_uu", "d_v", "d_vv", "d_r", "d_rr")
-    }})  # fmt: skip
+    undamped = type(p)(
+        **{
+            **{f: getattr(p, f) for f in p.__dataclass_fields__},
+            **{k: 0.0 for k in ("d_u", "d_uu", "d_v", "d_vv", "d_r", "d_rr")},
+        }
+    )
     d = derivative((0.0, 0.0, 0.0, *nu), 0.0, 0.0, undamped, ZERO)
     power = p.m11 * nu[0] * d[3] + p.m22 * nu[1] * d[4] + p.m33 * nu[2] * d[5]
     assert power == pytest.approx(0.0, abs=1e-9)

@@ -34,10 +34,14 @@ def test_mavproxy_guided_arm_and_mission_upload(tmp_path):
     mission = tmp_path / "square.waypoints"
     mission.write_text(qgc_wpl(frame))
     argv = [
-        sys.executable, "-m", "MAVProxy.mavproxy", f"--master=tcp:127.0.0.1:{port}",
+        sys.executable,
+        "-m",
+        "MAVProxy.mavproxy",
+        f"--master=tcp:127.0.0.1:{port}",
         "--default-modules=mode,wp,param,arm,cmdlong,misc",
-        f"--state-basedir={tmp_path / 'mavproxy'}", "--aircraft=usv",
-    ]  # fmt: skip
+        f"--state-basedir={tmp_path / 'mavproxy'}",
+        "--aircraft=usv",
+    ]
     mavproxy = ManagedProcess(
         "mavproxy", argv, tmp_path / "mavproxy.log", stdin=subprocess.PIPE, env={"TERM": "dumb"}
     )
@@ -94,9 +98,9 @@ def test_mavsdk_reads_position_heading_and_mode(tmp_path):
 
     udp = free_port()
     plant, _, _ = start_plant(tmp_path, WINDY, "--mavlink", f"udpout:127.0.0.1:{udp}", speedup=2)
-    drone = mavsdk.Mavsdk(mavsdk.Configuration.create_with_component_type(
-        mavsdk.ComponentType.GROUND_STATION
-    ))  # fmt: skip
+    drone = mavsdk.Mavsdk(
+        mavsdk.Configuration.create_with_component_type(mavsdk.ComponentType.GROUND_STATION)
+    )
     try:
         assert drone.add_any_connection(f"udpin://127.0.0.1:{udp}") == (
             mavsdk.ConnectionResult.SUCCESS

@@ -43,10 +43,19 @@ def start_plant(tmp_path: Path, text: str, *extra: str, speedup: float = SPEEDUP
     port = free_port()
     zport = free_port()
     argv = [
-        sys.executable, "-m", "sitl_plant.cli", "--scenario", str(scenario),
-        "--speedup", str(speedup), "--mavlink", f"tcpin:127.0.0.1:{port}",
-        "--zenoh-listen", f"tcp/127.0.0.1:{zport}", *extra,
-    ]  # fmt: skip
+        sys.executable,
+        "-m",
+        "sitl_plant.cli",
+        "--scenario",
+        str(scenario),
+        "--speedup",
+        str(speedup),
+        "--mavlink",
+        f"tcpin:127.0.0.1:{port}",
+        "--zenoh-listen",
+        f"tcp/127.0.0.1:{zport}",
+        *extra,
+    ]
     proc = ManagedProcess("usv-plant", argv, tmp_path / "plant.log")
     proc.wait_until(lambda: "ready" in proc.tail(), 30.0, "ready")
     return proc, port, zport
@@ -73,9 +82,23 @@ def test_companion_velocity_setpoint_heading_200(plant):
         heading = math.radians(200.0)
         vn, ve = 3.0 * math.cos(heading), 3.0 * math.sin(heading)
         setpoint = client.codec.set_position_target_global_int_encode(
-            0, 1, 1, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, VEL_ONLY, 0, 0, 0.0,
-            vn, ve, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )  # fmt: skip
+            0,
+            1,
+            1,
+            mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+            VEL_ONLY,
+            0,
+            0,
+            0.0,
+            vn,
+            ve,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        )
         next_send = 0.0
         start = client.sim_s
         while client.sim_s < start + 90.0:  # 4 Hz of vehicle time
@@ -160,9 +183,10 @@ def test_bad_scenario_is_refused_naming_the_key(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(CALM.replace("speed_m_s = 5.0", "speed_m_s = -5.0"))
     proc = ManagedProcess(
-        "usv-plant", [sys.executable, "-m", "sitl_plant.cli", "--scenario", str(bad)],
+        "usv-plant",
+        [sys.executable, "-m", "sitl_plant.cli", "--scenario", str(bad)],
         tmp_path / "bad.log",
-    )  # fmt: skip
+    )
     assert proc.proc.wait(30) == 2
     assert "own_ship.speed_m_s" in proc.tail()
     proc.stop()

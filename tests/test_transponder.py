@@ -24,18 +24,44 @@ def geodetic(north: float, east: float) -> tuple[float, float]:
     return FRAME.to_geodetic(north, east)
 
 
-def truth(t, mmsi=211000001, sog_kn=8.0, heading=45.0, rot_deg_s=0.0, status=0, ais_class="A",
-          role="target", north=0.0, east=0.0) -> Truth:  # fmt: skip
+def truth(
+    t,
+    mmsi=211000001,
+    sog_kn=8.0,
+    heading=45.0,
+    rot_deg_s=0.0,
+    status=0,
+    ais_class="A",
+    role="target",
+    north=0.0,
+    east=0.0,
+) -> Truth:
     lat, lon = geodetic(north, east)
     return Truth(
-        t_s=t, utc_s=T0 + t, mmsi=mmsi, role=role, lat_deg=lat, lon_deg=lon, north_m=north,
-        east_m=east, heading_deg=heading % 360.0, cog_deg=heading % 360.0,
-        sog_m_s=sog_kn / KN_PER_M_S, rot_deg_s=rot_deg_s, nav_status=status, ais_class=ais_class,
-        name="OB1", ship_type=70, length_m=80.0, beam_m=30.0,
-    )  # fmt: skip
+        t_s=t,
+        utc_s=T0 + t,
+        mmsi=mmsi,
+        role=role,
+        lat_deg=lat,
+        lon_deg=lon,
+        north_m=north,
+        east_m=east,
+        heading_deg=heading % 360.0,
+        cog_deg=heading % 360.0,
+        sog_m_s=sog_kn / KN_PER_M_S,
+        rot_deg_s=rot_deg_s,
+        nav_status=status,
+        ais_class=ais_class,
+        name="OB1",
+        ship_type=70,
+        length_m=80.0,
+        beam_m=30.0,
+    )
 
 
-def run(bank: TransponderBank, seconds: float, make) -> tuple[list[AisPosition], list[AisStatic], list[str]]:  # type: ignore[no-untyped-def]
+def run(
+    bank: TransponderBank, seconds: float, make
+) -> tuple[list[AisPosition], list[AisStatic], list[str]]:  # type: ignore[no-untyped-def]
     decoder = AisDecoder("sim")
     positions, statics, sentences = [], [], []
     for k in range(round(seconds * 10)):
@@ -59,8 +85,9 @@ def test_round_trip_without_noise_is_within_ais_resolution():
     bank = TransponderBank(QUIET, seed=1)
 
     def moving(t):
-        return truth(t, sog_kn=9.87, heading=123.456 + 0.01 * t, rot_deg_s=0.31, north=3.1 * t,
-                     east=-2.2 * t)  # fmt: skip
+        return truth(
+            t, sog_kn=9.87, heading=123.456 + 0.01 * t, rot_deg_s=0.31, north=3.1 * t, east=-2.2 * t
+        )
 
     positions, _, _ = run(bank, 600.0, moving)
     assert len(positions) > 50
@@ -107,16 +134,19 @@ BANDS = [
 ]
 
 
-@pytest.mark.parametrize(("what", "sog", "rate", "status", "cls", "expected"), BANDS,
-                         ids=[b[0] for b in BANDS])  # fmt: skip
+@pytest.mark.parametrize(
+    ("what", "sog", "rate", "status", "cls", "expected"), BANDS, ids=[b[0] for b in BANDS]
+)
 def test_intervals_match_table_one(what, sog, rate, status, cls, expected):
     bank = TransponderBank(Ais(), seed=3)
     seconds = max(40 * expected, 600.0)
     positions, _, _ = run(
-        bank, seconds,
-        lambda t: truth(t, sog_kn=sog, heading=rate * t, rot_deg_s=rate, status=status,
-                        ais_class=cls),
-    )  # fmt: skip
+        bank,
+        seconds,
+        lambda t: truth(
+            t, sog_kn=sog, heading=rate * t, rot_deg_s=rate, status=status, ais_class=cls
+        ),
+    )
     gaps = intervals(positions)
     assert np.median(gaps) == pytest.approx(expected, abs=0.11)
     assert np.all(np.abs(gaps - expected) <= 0.2 + 0.11)  # jitter 0.2 s, truth at 10 Hz

@@ -24,9 +24,23 @@ def guided_armed(bench: Bench) -> None:
 
 def velocity_target(bench: Bench, vn: float, ve: float, mask: int = VEL_ONLY, yaw: float = 0.0):
     return bench.gcs.codec.set_position_target_global_int_encode(
-        0, 1, 1, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, mask, 0, 0, 0.0,
-        vn, ve, 0.0, 0.0, 0.0, 0.0, yaw, 0.0,
-    )  # fmt: skip
+        0,
+        1,
+        1,
+        mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+        mask,
+        0,
+        0,
+        0.0,
+        vn,
+        ve,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        yaw,
+        0.0,
+    )
 
 
 def stream(bench: Bench, msg, seconds: float, rate_hz: float = 4.0) -> None:
@@ -64,10 +78,11 @@ def test_command_int_and_set_mode_message(bench):
     bench.run(1.5)
     codec = bench.gcs.codec
     bench.gcs.send(
-        codec.command_int_encode(1, 1, 0, mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0,
-                                 1, 0, 0, 0, 0, 0, 0.0),
+        codec.command_int_encode(
+            1, 1, 0, mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 1, 0, 0, 0, 0, 0, 0.0
+        ),
         bench.world.t_s,
-    )  # fmt: skip
+    )
     ack = bench.gcs.take("COMMAND_ACK")[-1]
     assert (ack.command, ack.result) == (mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0)
     bench.gcs.send(codec.set_mode_encode(1, 1, Mode.HOLD), bench.world.t_s)
@@ -155,9 +170,22 @@ def upload(bench: Bench, points: list[tuple[float, float]], use_int: bool = True
         lat, lon = items[request.seq]
         if use_int:
             msg = codec.mission_item_int_encode(
-                1, 1, request.seq, 3, 16, 0, 1, 0, 0, 0, 0,
-                round(lat * 1e7), round(lon * 1e7), 0.0, 0,
-            )  # fmt: skip
+                1,
+                1,
+                request.seq,
+                3,
+                16,
+                0,
+                1,
+                0,
+                0,
+                0,
+                0,
+                round(lat * 1e7),
+                round(lon * 1e7),
+                0.0,
+                0,
+            )
         else:
             msg = codec.mission_item_encode(
                 1, 1, request.seq, 3, 16, 0, 1, 0, 0, 0, 0, lat, lon, 0.0, 0
@@ -237,9 +265,23 @@ def test_position_target_is_reached(bench):
     guided_armed(bench)
     lat, lon = bench.world.frame.to_geodetic(0.0, 300.0)
     msg = bench.gcs.codec.set_position_target_global_int_encode(
-        0, 1, 1, mavlink.MAV_FRAME_GLOBAL_INT, 0b110111111000,
-        round(lat * 1e7), round(lon * 1e7), 0.0, 0, 0, 0, 0, 0, 0, 0, 0,
-    )  # fmt: skip
+        0,
+        1,
+        1,
+        mavlink.MAV_FRAME_GLOBAL_INT,
+        0b110111111000,
+        round(lat * 1e7),
+        round(lon * 1e7),
+        0.0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+    )
     bench.gcs.send(msg, bench.world.t_s)
     bench.run(120.0)
     x, y = bench.vessel.stepper.state[:2]

@@ -15,9 +15,9 @@ from autopilot.core import AutopilotCore, OwnFix, decision_changed, noise_for
 from autopilot.mission import from_scenario
 from sitl_plant.vehicle.firmware import Mode
 from sitl_plant.world import World
+from usv_sitl.record import RecordWriter
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Scenario
-from usv_sitl.record import RecordWriter
 from usv_wire.schemas import AisPosition, Decision, NmeaSample
 
 PLANNER_PERIOD_S = 0.25  # 4 Hz
@@ -40,9 +40,14 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
     frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
     own_spec = scenario.own_ships[0]
     core = AutopilotCore(
-        own.mmsi, from_scenario(scenario, own.mmsi), own_spec.speed_m_s, scenario.colav, frame,
-        noise_for(scenario.ais), mode,
-    )  # fmt: skip
+        own.mmsi,
+        from_scenario(scenario, own.mmsi),
+        own_spec.speed_m_s,
+        scenario.colav,
+        frame,
+        noise_for(scenario.ais),
+        mode,
+    )
     bank = TransponderBank(scenario.ais, scenario.seed)
     decoder = AisDecoder("sim")
     writer = RecordWriter(out, frame, scenario.start_unix_s)

@@ -21,8 +21,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog="usv-sitl", description=__doc__)
     parser.add_argument("--log-level", default="INFO")
     sub = parser.add_subparsers(dest="command", required=True)
-    for name, what in (("run", "three real processes on loopback"),
-                       ("batch", "the same cores in one process, no sockets")):  # fmt: skip
+    for name, what in (
+        ("run", "three real processes on loopback"),
+        ("batch", "the same cores in one process, no sockets"),
+    ):
         p = sub.add_parser(name, help=what)
         p.add_argument("scenario", type=Path)
         p.add_argument("--out", type=Path, help="run folder (default runs/<name>-<mode>)")
@@ -30,7 +32,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         if name == "run":
             p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
     for name in ("score", "report"):
-        p = sub.add_parser(name, help=f"recompute summary.json and report.png of a run folder")
+        p = sub.add_parser(name, help="recompute summary.json and report.png of a run folder")
         p.add_argument("folder", type=Path)
     return parser.parse_args(argv)
 
@@ -40,15 +42,22 @@ def _print_summary(folder: Path, summary: dict) -> None:
     lines = [
         f"run folder: {folder}",
         f"collisions {summary['collisions']}, near misses {summary['near_misses']}, "
-        f"min separation {summary['min_separation_m']} m, COLREGs compliant {c['count']}/{c['total']}",
+        f"min separation {summary['min_separation_m']} m, "
+        f"COLREGs compliant {c['count']}/{c['total']}",
     ]
-    lines += [f"  {e['target_mmsi']}: min {e['min_separation_m']} m: {e['verdict']}"
-              for e in summary["encounters"]]  # fmt: skip
+    lines += [
+        f"  {e['target_mmsi']}: min {e['min_separation_m']} m: {e['verdict']}"
+        for e in summary["encounters"]
+    ]
     p, t = summary["path"], summary["tracking"]
-    lines.append(f"path: max XTE {p['max_cross_track_m']} m, extra {p['extra_distance_m']} m, "
-                 f"arrival {p['arrival_t_s']} s")  # fmt: skip
-    lines.append(f"tracking RMS in waiting periods: KF {t['track_waiting_rms_m']} m, "
-                 f"last-report hold {t['last_report_hold_waiting_rms_m']} m")  # fmt: skip
+    lines.append(
+        f"path: max XTE {p['max_cross_track_m']} m, extra {p['extra_distance_m']} m, "
+        f"arrival {p['arrival_t_s']} s"
+    )
+    lines.append(
+        f"tracking RMS in waiting periods: KF {t['track_waiting_rms_m']} m, "
+        f"last-report hold {t['last_report_hold_waiting_rms_m']} m"
+    )
     lines.append(f"picture: {folder / 'report.png'}")
     sys.stdout.write("\n".join(lines) + "\n")
 
@@ -76,7 +85,9 @@ def main(argv: list[str] | None = None) -> int:
         wall0 = time.perf_counter()
         result = batch.run(scenario, out, mode)
         wall = time.perf_counter() - wall0
-        log.info("batch: %.0f s of sim time in %.1f s (%.0fx)", result.sim_s, wall, result.sim_s / wall)
+        log.info(
+            "batch: %.0f s of sim time in %.1f s (%.0fx)", result.sim_s, wall, result.sim_s / wall
+        )
         _print_summary(out, launcher.score_folder(out))
         return 0
     if not args.speedup > 0:
@@ -89,8 +100,11 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     log.info("%.0f s of sim time in %.0f s of wall time", outcome.sim_s, outcome.wall_s)
     _print_summary(out, outcome.summary)
-    (out / "outcome.json").write_text(json.dumps({"arrived": outcome.arrived, "sim_s": outcome.sim_s,
-                                                  "wall_s": round(outcome.wall_s, 1)}))  # fmt: skip
+    (out / "outcome.json").write_text(
+        json.dumps(
+            {"arrived": outcome.arrived, "sim_s": outcome.sim_s, "wall_s": round(outcome.wall_s, 1)}
+        )
+    )
     return 0
 
 

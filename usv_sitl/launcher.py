@@ -120,26 +120,61 @@ def run(
     shutil.copy(scenario_path, out / "scenario.toml")
     hub = f"tcp/127.0.0.1:{free_port()}"
     config = out / "zenoh.json5"
-    config.write_text(json.dumps({
-        "mode": "peer",
-        "connect": {"endpoints": [hub]},
-        "scouting": {"multicast": {"enabled": False}},
-    }, indent=2))  # fmt: skip
+    config.write_text(
+        json.dumps(
+            {
+                "mode": "peer",
+                "connect": {"endpoints": [hub]},
+                "scouting": {"multicast": {"enabled": False}},
+            },
+            indent=2,
+        )
+    )
     mav_port, tlog_port = free_port(), free_udp_port()
     own = scenario.own_ships[0]
     py = sys.executable
     zen = ["--zenoh-config", str(config)]
     commands = {
-        "usv-plant": [py, "-m", "sitl_plant.cli", "--scenario", str(scenario_path),
-                      "--speedup", str(speedup), "--mavlink", f"tcpin:127.0.0.1:{mav_port}",
-                      "--mavlink", f"udpout:127.0.0.1:{tlog_port}", "--realtime-until-armed",
-                      *zen],
-        "usv-ais": [py, "-m", "ais_gateway.cli", "sim", "--scenario", str(scenario_path),
-                    "--record", str(out / "ais.nmea"), *zen],
-        "usv-autopilot": [py, "-m", "autopilot.cli", "--vehicle", f"tcp:127.0.0.1:{mav_port}",
-                          "--mmsi", str(own.mmsi), "--scenario", str(scenario_path), *zen,
-                          *(["--mode", mode] if mode else [])],
-    }  # fmt: skip
+        "usv-plant": [
+            py,
+            "-m",
+            "sitl_plant.cli",
+            "--scenario",
+            str(scenario_path),
+            "--speedup",
+            str(speedup),
+            "--mavlink",
+            f"tcpin:127.0.0.1:{mav_port}",
+            "--mavlink",
+            f"udpout:127.0.0.1:{tlog_port}",
+            "--realtime-until-armed",
+            *zen,
+        ],
+        "usv-ais": [
+            py,
+            "-m",
+            "ais_gateway.cli",
+            "sim",
+            "--scenario",
+            str(scenario_path),
+            "--record",
+            str(out / "ais.nmea"),
+            *zen,
+        ],
+        "usv-autopilot": [
+            py,
+            "-m",
+            "autopilot.cli",
+            "--vehicle",
+            f"tcp:127.0.0.1:{mav_port}",
+            "--mmsi",
+            str(own.mmsi),
+            "--scenario",
+            str(scenario_path),
+            *zen,
+            *(["--mode", mode] if mode else []),
+        ],
+    }
     tokens = {
         "usv-plant": keys.alive("plant", scenario.name),
         "usv-ais": keys.alive("ais", "sim"),
@@ -171,9 +206,12 @@ def run(
 
 
 def _supervise(
-    scenario: Scenario, speedup: float, recorder: _Recorder, procs: list[ManagedProcess],
+    scenario: Scenario,
+    speedup: float,
+    recorder: _Recorder,
+    procs: list[ManagedProcess],
     wall0: float,
-) -> None:  # fmt: skip
+) -> None:
     deadline = wall0 + 60.0 + 3.0 * scenario.duration_s / speedup
     next_status = time.monotonic()
     while not recorder.finished and recorder.sim_s < scenario.duration_s:
@@ -187,8 +225,11 @@ def _supervise(
             _status(recorder, now - wall0)
             next_status = now + STATUS_PERIOD_S
         time.sleep(0.01)
-    log.info("run over at %.0f s of sim time (%s)", recorder.sim_s,
-             "last waypoint reached" if recorder.finished else "duration reached")  # fmt: skip
+    log.info(
+        "run over at %.0f s of sim time (%s)",
+        recorder.sim_s,
+        "last waypoint reached" if recorder.finished else "duration reached",
+    )
 
 
 def _status(recorder: _Recorder, wall_s: float) -> None:
@@ -199,7 +240,9 @@ def _status(recorder: _Recorder, wall_s: float) -> None:
         return
     target = ""
     if d.target_mmsi is not None and d.dcpa_m is not None and d.tcpa_s is not None:
-        target = f"  target {d.target_mmsi} ({d.situation}) DCPA {d.dcpa_m:.0f} m TCPA {d.tcpa_s:.0f} s"
+        target = (
+            f"  target {d.target_mmsi} ({d.situation}) DCPA {d.dcpa_m:.0f} m TCPA {d.tcpa_s:.0f} s"
+        )
     log.info("t=%6.0f s  %5.1fx  %s: %s%s", recorder.sim_s, ratio, d.mode, d.behaviour, target)
 
 

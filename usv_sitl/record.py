@@ -8,15 +8,25 @@ import json
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 import msgspec
 
 from usv_wire.geodesy import LocalFrame
 from usv_wire.schemas import Decision, Tracks, Truth
 
-TRUTH_FIELDS = ["t_s", "mmsi", "role", "north_m", "east_m", "lat_deg", "lon_deg", "heading_deg",
-                "cog_deg", "sog_m_s"]  # fmt: skip
+TRUTH_FIELDS = [
+    "t_s",
+    "mmsi",
+    "role",
+    "north_m",
+    "east_m",
+    "lat_deg",
+    "lon_deg",
+    "heading_deg",
+    "cog_deg",
+    "sog_m_s",
+]
 TRACK_FIELDS = ["t_s", "mmsi", "north_m", "east_m", "cog_deg", "sog_m_s", "pos_sigma_m"]
 TRUTH_PERIOD_S = 1.0
 
@@ -40,7 +50,7 @@ class RecordWriter:
         self._files.append(f)
         return f
 
-    def _csv(self, name: str, fields: list[str]) -> csv.writer:  # type: ignore[valid-type]
+    def _csv(self, name: str, fields: list[str]) -> Any:  # a csv writer (its type is private)
         writer = csv.writer(self._open(name))
         writer.writerow(fields)
         return writer
@@ -49,16 +59,36 @@ class RecordWriter:
         if t.t_s + 1e-6 < self._next_truth[t.mmsi]:
             return
         self._next_truth[t.mmsi] = t.t_s + TRUTH_PERIOD_S
-        self._truth.writerow([f"{t.t_s:.1f}", t.mmsi, t.role, f"{t.north_m:.2f}", f"{t.east_m:.2f}",
-                              f"{t.lat_deg:.7f}", f"{t.lon_deg:.7f}", f"{t.heading_deg:.2f}",
-                              f"{t.cog_deg:.2f}", f"{t.sog_m_s:.3f}"])  # fmt: skip
+        self._truth.writerow(
+            [
+                f"{t.t_s:.1f}",
+                t.mmsi,
+                t.role,
+                f"{t.north_m:.2f}",
+                f"{t.east_m:.2f}",
+                f"{t.lat_deg:.7f}",
+                f"{t.lon_deg:.7f}",
+                f"{t.heading_deg:.2f}",
+                f"{t.cog_deg:.2f}",
+                f"{t.sog_m_s:.3f}",
+            ]
+        )
 
     def tracks(self, tracks: Tracks) -> None:
         t = tracks.t_s - self.start
         for s in tracks.tracks:
             north, east = self.frame.to_local(s.lat_deg, s.lon_deg)
-            self._tracks.writerow([f"{t:.2f}", s.mmsi, f"{north:.2f}", f"{east:.2f}",
-                                   f"{s.cog_deg:.2f}", f"{s.sog_m_s:.3f}", f"{s.pos_sigma_m:.2f}"])  # fmt: skip
+            self._tracks.writerow(
+                [
+                    f"{t:.2f}",
+                    s.mmsi,
+                    f"{north:.2f}",
+                    f"{east:.2f}",
+                    f"{s.cog_deg:.2f}",
+                    f"{s.sog_m_s:.3f}",
+                    f"{s.pos_sigma_m:.2f}",
+                ]
+            )
 
     def decision(self, d: Decision) -> None:
         line = msgspec.to_builtins(d)
@@ -85,7 +115,9 @@ class Record:
         return next(m for m, r in self.roles.items() if r == "own")
 
 
-def _columns(path: Path, numeric: list[str]) -> tuple[dict[int, dict[str, list[float]]], dict[int, str]]:
+def _columns(
+    path: Path, numeric: list[str]
+) -> tuple[dict[int, dict[str, list[float]]], dict[int, str]]:
     series: dict[int, dict[str, list[float]]] = {}
     roles: dict[int, str] = {}
     if not path.exists():
@@ -115,7 +147,9 @@ def read(folder: Path, frame: LocalFrame | None = None, start_unix_s: float = 0.
     return rec
 
 
-def read_reports(path: Path, frame: LocalFrame, start_unix_s: float) -> dict[int, list[tuple[float, float, float]]]:
+def read_reports(
+    path: Path, frame: LocalFrame, start_unix_s: float
+) -> dict[int, list[tuple[float, float, float]]]:
     """The decoded AIS position reports of a recorded ``ais.nmea``, by MMSI."""
     from ais_gateway.nmea import AisDecoder, split_tag_block, tag_time_s
     from usv_wire.schemas import AisPosition

@@ -5,16 +5,18 @@ separation against time with the thresholds; commanded against actual course and
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
 
-from usv_sitl.record import Record  # noqa: E402
-from usv_wire.scenario import Scenario  # noqa: E402
+from usv_sitl.record import Record
+from usv_wire.scenario import Scenario
 
 TIME_MARK_S = 300.0
 ZOOM_HALF_S = 240.0
@@ -27,7 +29,13 @@ def _label(scenario: Scenario, mmsi: int) -> str:
     return next((o.name for o in scenario.own_ships if o.mmsi == mmsi), str(mmsi))
 
 
-def _trajectories(ax, scenario: Scenario, rec: Record, colours: dict[int, str], window=None) -> None:  # type: ignore[no-untyped-def]
+def _trajectories(
+    ax: Axes,
+    scenario: Scenario,
+    rec: Record,
+    colours: dict[int, str],
+    window: tuple[float, float] | None = None,
+) -> None:
     own_spec = scenario.own_ships[0]
     wps = np.asarray(own_spec.waypoints_m)
     ax.plot(wps[:, 1], wps[:, 0], "k:", lw=1, label="planned path")
@@ -37,14 +45,26 @@ def _trajectories(ax, scenario: Scenario, rec: Record, colours: dict[int, str], 
         n, e = np.asarray(s["north_m"])[keep], np.asarray(s["east_m"])[keep]
         if len(n) == 0:
             continue
-        ax.plot(e, n, "-", color=colours[mmsi], lw=2 if rec.roles[mmsi] == "own" else 1.4,
-                label=_label(scenario, mmsi))  # fmt: skip
+        ax.plot(
+            e,
+            n,
+            "-",
+            color=colours[mmsi],
+            lw=2 if rec.roles[mmsi] == "own" else 1.4,
+            label=_label(scenario, mmsi),
+        )
         marks = np.nonzero(np.isclose(np.mod(t[keep], TIME_MARK_S), 0.0, atol=0.51))[0]
         ax.plot(e[marks], n[marks], "o", color=colours[mmsi], ms=3)
         if window is None:
             for i in marks[:: max(1, len(marks) // 6)]:
-                ax.annotate(f"{t[keep][i]:.0f}s", (e[i], n[i]), fontsize=6, color=colours[mmsi],
-                            xytext=(3, 3), textcoords="offset points")  # fmt: skip
+                ax.annotate(
+                    f"{t[keep][i]:.0f}s",
+                    (e[i], n[i]),
+                    fontsize=6,
+                    color=colours[mmsi],
+                    xytext=(3, 3),
+                    textcoords="offset points",
+                )
         if mmsi in rec.reports:
             r = np.asarray(rec.reports[mmsi])
             if window is not None:
@@ -54,20 +74,26 @@ def _trajectories(ax, scenario: Scenario, rec: Record, colours: dict[int, str], 
             tr = rec.tracks[mmsi]
             tt = np.asarray(tr["t_s"])
             k = slice(None) if window is None else (tt >= window[0]) & (tt <= window[1])
-            ax.plot(np.asarray(tr["east_m"])[k], np.asarray(tr["north_m"])[k], "--",
-                    color=colours[mmsi], lw=0.8, alpha=0.8)  # fmt: skip
+            ax.plot(
+                np.asarray(tr["east_m"])[k],
+                np.asarray(tr["north_m"])[k],
+                "--",
+                color=colours[mmsi],
+                lw=0.8,
+                alpha=0.8,
+            )
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
     ax.grid(alpha=0.3)
 
 
-def _unwrapped(degrees) -> np.ndarray:  # type: ignore[no-untyped-def]
+def _unwrapped(degrees: Sequence[float] | np.ndarray) -> np.ndarray:
     """Courses without the jumps at north (so a turn through 360 reads as a turn)."""
     return np.degrees(np.unwrap(np.radians(np.asarray(degrees, dtype=float))))
 
 
-def _frame_pair(ax, rec: Record, pair: tuple[int, int], window: tuple[float, float]) -> None:  # type: ignore[no-untyped-def]
+def _frame_pair(ax: Axes, rec: Record, pair: tuple[int, int], window: tuple[float, float]) -> None:
     ns, es = [], []
     for mmsi in pair:
         s = rec.truth[mmsi]
@@ -94,8 +120,9 @@ def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
     _trajectories(ax, scenario, rec, colours)
     ax.set_title(
         f"{scenario.name}: trajectories (solid, dots every {TIME_MARK_S:.0f} s), AIS reports "
-        "(points), KF tracks (dashed)", fontsize=9,
-    )  # fmt: skip
+        "(points), KF tracks (dashed)",
+        fontsize=9,
+    )
     ax.legend(fontsize=7, loc="best")
     text = fig.add_subplot(grid[0, 2])
     text.axis("off")
@@ -122,12 +149,16 @@ def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
         s = rec.truth[mmsi]
         tt = np.round(np.asarray(s["t_s"]), 1)
         common, oi, ti = np.intersect1d(ot, tt, return_indices=True)
-        d = np.hypot(np.asarray(s["north_m"])[ti] - np.asarray(own["north_m"])[oi],
-                     np.asarray(s["east_m"])[ti] - np.asarray(own["east_m"])[oi])  # fmt: skip
+        d = np.hypot(
+            np.asarray(s["north_m"])[ti] - np.asarray(own["north_m"])[oi],
+            np.asarray(s["east_m"])[ti] - np.asarray(own["east_m"])[oi],
+        )
         sep.plot(common, d, color=colours[mmsi], label=_label(scenario, mmsi))
-    for value, style, name in ((scenario.scoring.collision_m, "r-", "collision"),
-                               (scenario.scoring.near_miss_m, "r--", "near miss"),
-                               (scenario.colav.safe_distance_m, "g:", "safe distance")):  # fmt: skip
+    for value, style, name in (
+        (scenario.scoring.collision_m, "r-", "collision"),
+        (scenario.scoring.near_miss_m, "r--", "near miss"),
+        (scenario.colav.safe_distance_m, "g:", "safe distance"),
+    ):
         sep.axhline(value, color=style[0], ls=style[1:], lw=1, label=name)
     sep.set_yscale("log")
     sep.set_xlabel("t (s)")
@@ -137,14 +168,28 @@ def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
 
     course = fig.add_subplot(grid[2, 0:2])
     speed = course.twinx()
-    course.plot(own["t_s"], _unwrapped(own["cog_deg"]), color="tab:blue", lw=1,
-                label="course over ground")  # fmt: skip
+    course.plot(
+        own["t_s"], _unwrapped(own["cog_deg"]), color="tab:blue", lw=1, label="course over ground"
+    )
     if rec.decisions:
         dt = [d["t_s"] for d in rec.decisions]
-        course.step(dt, _unwrapped([d["heading_cmd_deg"] for d in rec.decisions]), where="post",
-                    color="k", lw=1, label="commanded course")  # fmt: skip
-        speed.step(dt, [d["speed_cmd_m_s"] for d in rec.decisions], where="post",
-                   color="tab:orange", lw=1, ls="--", label="commanded speed")  # fmt: skip
+        course.step(
+            dt,
+            _unwrapped([d["heading_cmd_deg"] for d in rec.decisions]),
+            where="post",
+            color="k",
+            lw=1,
+            label="commanded course",
+        )
+        speed.step(
+            dt,
+            [d["speed_cmd_m_s"] for d in rec.decisions],
+            where="post",
+            color="tab:orange",
+            lw=1,
+            ls="--",
+            label="commanded speed",
+        )
     speed.plot(own["t_s"], own["sog_m_s"], color="tab:orange", lw=1, label="speed over ground")
     course.set_ylabel("course (deg)")
     speed.set_ylabel("speed (m/s)")
@@ -160,7 +205,9 @@ def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
         window = (t0 - ZOOM_HALF_S, t0 + ZOOM_HALF_S)
         _trajectories(zoom, scenario, rec, colours, window)
         _frame_pair(zoom, rec, (rec.own_mmsi, e["target_mmsi"]), window)
-        zoom.set_title(f"{_label(scenario, e['target_mmsi'])}: {e['verdict']}", fontsize=7, wrap=True)
+        zoom.set_title(
+            f"{_label(scenario, e['target_mmsi'])}: {e['verdict']}", fontsize=7, wrap=True
+        )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -24,6 +24,7 @@ course and speed until the situation was critical (true TCPA under 1.2 x
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import asdict, dataclass
 
@@ -41,7 +42,6 @@ SUBSTANTIAL_COURSE_DEG = 20.0
 #: Stand-on action counts as early only beyond 1.2 x ``colav.stand_on_tcpa_s`` of true TCPA:
 #: the autopilot judges from AIS tracks, not from the truth, and the rule asks for "as soon as".
 STAND_ON_MARGIN = 1.2
-
 
 
 @dataclass
@@ -112,20 +112,32 @@ def encounter(scenario: Scenario, rec: Record, target: int) -> Encounter:
         near_miss=bool(s.collision_m <= rng[k] < s.near_miss_m),
     )
     if first is None:
-        return Encounter(**result, situation="none", first_risk_t_s=None, turn_deg=0.0,
-                         speed_change_m_s=0.0, action_t_s=None, action_before_cpa_s=None,
-                         rule="-", compliant=not result["collision"],
-                         verdict="no risk of collision arose")  # fmt: skip
+        return Encounter(
+            **result,
+            situation="none",
+            first_risk_t_s=None,
+            turn_deg=0.0,
+            speed_change_m_s=0.0,
+            action_t_s=None,
+            action_before_cpa_s=None,
+            rule="-",
+            compliant=not result["collision"],
+            verdict="no risk of collision arose",
+        )
     i0 = first
     situation = classify(
-        (own["north_m"][oi[i0]], own["east_m"][oi[i0]]), math.radians(own["cog_deg"][oi[i0]]),
-        own["sog_m_s"][oi[i0]], (tgt["north_m"][ti[i0]], tgt["east_m"][ti[i0]]),
-        math.radians(tgt["cog_deg"][ti[i0]]), tgt["sog_m_s"][ti[i0]],
-    )  # fmt: skip
+        (own["north_m"][oi[i0]], own["east_m"][oi[i0]]),
+        math.radians(own["cog_deg"][oi[i0]]),
+        own["sog_m_s"][oi[i0]],
+        (tgt["north_m"][ti[i0]], tgt["east_m"][ti[i0]]),
+        math.radians(tgt["cog_deg"][ti[i0]]),
+        tgt["sog_m_s"][ti[i0]],
+    )
     end = max(k, i0)
     course0, speed0 = own["cog_deg"][oi[i0]], own["sog_m_s"][oi[i0]]
-    dcourse = np.array([math.degrees(wrap_pi(math.radians(x - course0)))
-                        for x in own["cog_deg"][oi[i0:end + 1]]])  # fmt: skip
+    dcourse = np.array(
+        [math.degrees(wrap_pi(math.radians(x - course0))) for x in own["cog_deg"][oi[i0 : end + 1]]]
+    )
     dspeed = own["sog_m_s"][oi[i0 : end + 1]] - speed0
     acted = np.nonzero(
         (np.abs(dcourse) > ACTION_COURSE_DEG) | (dspeed < -ACTION_SPEED_FRACTION * max(speed0, 0.5))
@@ -137,12 +149,27 @@ def encounter(scenario: Scenario, rec: Record, target: int) -> Encounter:
     if len(acted):
         i = max(i0 + int(acted[0]) - 1, i0)
         tcpa_at_action = _true_cpa(own, tgt, oi[i], ti[i]).tcpa_s
-    rule, ok, why = verdict(situation, turn, float(dspeed.min()) if len(dspeed) else 0.0, speed0,
-                            float(rng[k]), tcpa_at_action, scenario)  # fmt: skip
-    return Encounter(**result, situation=situation.value, first_risk_t_s=float(times[i0]),
-                     turn_deg=round(turn, 1), speed_change_m_s=round(float(dspeed.min()), 2),
-                     action_t_s=action_t, action_before_cpa_s=tcpa_at_action, rule=rule,
-                     compliant=ok, verdict=why)  # fmt: skip
+    rule, ok, why = verdict(
+        situation,
+        turn,
+        float(dspeed.min()) if len(dspeed) else 0.0,
+        speed0,
+        float(rng[k]),
+        tcpa_at_action,
+        scenario,
+    )
+    return Encounter(
+        **result,
+        situation=situation.value,
+        first_risk_t_s=float(times[i0]),
+        turn_deg=round(turn, 1),
+        speed_change_m_s=round(float(dspeed.min()), 2),
+        action_t_s=action_t,
+        action_before_cpa_s=tcpa_at_action,
+        rule=rule,
+        compliant=ok,
+        verdict=why,
+    )
 
 
 def initial_alteration(dcourse: np.ndarray, start: int) -> float:
@@ -158,17 +185,25 @@ def initial_alteration(dcourse: np.ndarray, start: int) -> float:
 
 
 def verdict(
-    situation: Situation, turn_deg: float, speed_change: float, speed0: float, min_sep: float,
-    before_cpa_s: float | None, scenario: Scenario,
-) -> tuple[str, bool, str]:  # fmt: skip
+    situation: Situation,
+    turn_deg: float,
+    speed_change: float,
+    speed0: float,
+    min_sep: float,
+    before_cpa_s: float | None,
+    scenario: Scenario,
+) -> tuple[str, bool, str]:
     near = scenario.scoring.near_miss_m
     side = "starboard" if turn_deg >= 0 else "port"
     when = f"{before_cpa_s:.0f} s before CPA" if before_cpa_s is not None else "no action"
     what = f"turned {abs(turn_deg):.0f} deg to {side}, {when}"
     substantial = abs(turn_deg) >= SUBSTANTIAL_COURSE_DEG or speed_change <= -0.5 * speed0
     if situation.give_way:
-        rule = {Situation.HEAD_ON: "14", Situation.CROSSING_GIVE_WAY: "15",
-                Situation.OVERTAKING: "13"}[situation]  # fmt: skip
+        rule = {
+            Situation.HEAD_ON: "14",
+            Situation.CROSSING_GIVE_WAY: "15",
+            Situation.OVERTAKING: "13",
+        }[situation]
         if min_sep < near:
             return rule, False, f"{situation.value}: passed {min_sep:.0f} m off: not compliant"
         if situation is not Situation.OVERTAKING:
@@ -179,11 +214,17 @@ def verdict(
         return rule, True, f"{situation.value}: {what}: compliant"
     critical = STAND_ON_MARGIN * scenario.colav.stand_on_tcpa_s
     if before_cpa_s is not None and before_cpa_s > critical:
-        return "17", False, (
-            f"{situation.value}: {what}: altered course before rule 17 allowed: not compliant"
+        return (
+            "17",
+            False,
+            (f"{situation.value}: {what}: altered course before rule 17 allowed: not compliant"),
         )
     if situation is Situation.CROSSING_STAND_ON and turn_deg < -ACTION_COURSE_DEG:
-        return "17", False, f"{situation.value}: {what}: port turn for a vessel to port: not compliant"
+        return (
+            "17",
+            False,
+            f"{situation.value}: {what}: port turn for a vessel to port: not compliant",
+        )
     if min_sep < near:
         return "17", False, f"{situation.value}: passed {min_sep:.0f} m off: not compliant"
     kept = "kept course and speed" if before_cpa_s is None else f"{what} (rule 17(b))"
@@ -196,7 +237,7 @@ def path_scores(scenario: Scenario, rec: Record) -> dict[str, float | None]:
     own = _series(rec, rec.own_mmsi)
     pts = np.stack([own["north_m"], own["east_m"]], axis=1)
     dists = np.full(len(pts), np.inf)
-    for a, b in zip(wps[:-1], wps[1:], strict=True):
+    for a, b in itertools.pairwise(wps):
         ab = b - a
         u = np.clip(((pts - a) @ ab) / max(ab @ ab, 1e-9), 0.0, 1.0)
         dists = np.minimum(dists, np.linalg.norm(pts - (a + u[:, None] * ab), axis=1))

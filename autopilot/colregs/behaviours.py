@@ -136,6 +136,7 @@ def stand_on_escape(
 ) -> Candidate:
     """Rule 17(a)(ii)/(b): the manoeuvre that best avoids collision, never a turn to port for
     a vessel on the port side (17(c)). Speed may also be taken off."""
+    sides: tuple[float, ...]
     if port_side_targets:
         sides = (1.0,)
     elif overtaker_to_starboard:
@@ -147,10 +148,16 @@ def stand_on_escape(
         for turn_deg in (*TURNS_DEG, 135, 150):
             course = wrap_2pi(own_course + side * math.radians(turn_deg))
             for factor in (1.0, 0.5):
-                sep = separation(own_ne, course, planned_speed * factor, tracks, sigma_factor,
-                                 horizon_s)  # fmt: skip
-                cand = Candidate(course, planned_speed * factor, sep, turn_deg / 90.0,
-                                 side * math.radians(turn_deg))  # fmt: skip
+                sep = separation(
+                    own_ne, course, planned_speed * factor, tracks, sigma_factor, horizon_s
+                )
+                cand = Candidate(
+                    course,
+                    planned_speed * factor,
+                    sep,
+                    turn_deg / 90.0,
+                    side * math.radians(turn_deg),
+                )
                 if best is None or sep > best.min_separation_m + 1.0:
                     best = cand
     assert best is not None

@@ -108,9 +108,17 @@ class EncounterLatch:
         self.started_s: dict[int, float] = {}
 
     def update(
-        self, mmsi: int, t_s: float, risk: bool, situation: Situation, tcpa_s: float,
-        range_m: float, closing: bool, beta_t_deg: float, beta_o_deg: float,
-    ) -> Situation | None:  # fmt: skip
+        self,
+        mmsi: int,
+        t_s: float,
+        risk: bool,
+        situation: Situation,
+        tcpa_s: float,
+        range_m: float,
+        closing: bool,
+        beta_t_deg: float,
+        beta_o_deg: float,
+    ) -> Situation | None:
         """The latched situation of ``mmsi`` after this observation, or None if not in one."""
         current = self.latched.get(mmsi)
         if current is None:

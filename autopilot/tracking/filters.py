@@ -158,9 +158,13 @@ class ManoeuvringIMM:
     def markov(dt: float) -> np.ndarray:
         stay_cv = math.exp(-dt / CV_SOJOURN_S)
         stay_ct = math.exp(-dt / TURN_SOJOURN_S)
-        leave_cv, leave_ct = (1.0 - stay_cv) / 2.0, (1.0 - stay_ct) / 2.0
+        leave_cv, _leave_ct = (1.0 - stay_cv) / 2.0, (1.0 - stay_ct) / 2.0
         return np.array(
-            [[stay_cv, leave_cv, leave_cv], [1.0 - stay_ct, stay_ct, 0.0], [1.0 - stay_ct, 0.0, stay_ct]]
+            [
+                [stay_cv, leave_cv, leave_cv],
+                [1.0 - stay_ct, stay_ct, 0.0],
+                [1.0 - stay_ct, 0.0, stay_ct],
+            ]
         )
 
     def predict(self, dt: float) -> None:

@@ -254,14 +254,34 @@ class VehicleEndpoint:
         src, comp = msg.get_srcSystem(), msg.get_srcComponent()
         if msg.get_type() == "MISSION_REQUEST_INT":
             reply = link.codec.mission_item_int_encode(
-                src, comp, item.seq, item.frame, item.command, current, item.autocontinue,
-                *args, round(item.lat_deg * 1e7), round(item.lon_deg * 1e7), item.alt_m, 0,
-            )  # fmt: skip
+                src,
+                comp,
+                item.seq,
+                item.frame,
+                item.command,
+                current,
+                item.autocontinue,
+                *args,
+                round(item.lat_deg * 1e7),
+                round(item.lon_deg * 1e7),
+                item.alt_m,
+                0,
+            )
         else:
             reply = link.codec.mission_item_encode(
-                src, comp, item.seq, item.frame, item.command, current, item.autocontinue,
-                *args, item.lat_deg, item.lon_deg, item.alt_m, 0,
-            )  # fmt: skip
+                src,
+                comp,
+                item.seq,
+                item.frame,
+                item.command,
+                current,
+                item.autocontinue,
+                *args,
+                item.lat_deg,
+                item.lon_deg,
+                item.alt_m,
+                0,
+            )
         link.send(reply)
 
     def _mission_ack(

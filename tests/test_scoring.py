@@ -1,0 +1,109 @@
+"""Scoring against hand-made truth files with known answers."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from usv_sitl import record, scoring
+from usv_wire.scenario import parse
+
+SCENARIO = """
+name = "hand-made"
+duration_s = 600
+seed = 1
+datum = { lat_deg = 38.0, lon_deg = 121.0 }
+[own_ship]
+mmsi = 999000001
+position_m = [0.0, 0.0]
+heading_deg = 0.0
+speed_m_s = 5.0
+waypoints_m = [[0.0, 0.0], [3000.0, 0.0]]
+[[targets]]
+mmsi = 211000001
+position_m = [0.0, 0.0]
+heading_deg = 0.0
+speed_m_s = 4.0
+"""
+
+
+def write_truth(folder: Path, own, target, seconds: int = 600) -> record.Record:
+    """``own(t)`` and ``target(t)`` give (north, east, course_deg, speed) at each second."""
+    folder.mkdir(parents=True, exist_ok=True)
+    lines = [",".join(record.TRUTH_FIELDS)]
+    for t in range(seconds):
+        for mmsi, role, f in ((999000001, "own", own), (211000001, "target", target)):
+            n, e, c, s = f(float(t))
+            lines.append(f"{t},{mmsi},{role},{n},{e},38,121,{c},{c},{s}")
+    (folder / "truth.csv").write_text("\n".join(lines) + "\n")
+    return record.read(folder)
+
+
+def track(course_of_t, speed=5.0, start=(0.0, 0.0)):
+    """Dead reckoning of a course that is a function of time."""
+    cache = {0: (start[0], start[1])}
+
+    def at(t: float):
+        k = int(t)
+        while max(cache) < k:
+            j = max(cache)
+            c = math.radians(course_of_t(j))
+            cache[j + 1] = (cache[j][0] + speed * math.cos(c), cache[j][1] + speed * math.sin(c))
+        n, e = cache[k]
+        return n, e, course_of_t(t) % 360.0, speed
+
+    return at
+
+
+def westbound(t: float):
+    return 1250.0, 1000.0 - 4.0 * t, 270.0, 4.0
+
+
+def test_pass_astern_is_compliant_give_way(tmp_path):
+    own = track(lambda t: 40.0 if 20 <= t < 300 else 0.0)
+    rec = write_truth(tmp_path, own, westbound)
+    summary = scoring.score(parse(SCENARIO), rec)
+    (e,) = summary["encounters"]
+    assert e["situation"] == "crossing-give-way"
+    assert e["turn_deg"] == 40.0
+    assert e["compliant"] and "compliant" in e["verdict"]
+    assert summary["collisions"] == 0 and summary["colregs_compliant"] == {"count": 1, "total": 1}
+    assert e["action_before_cpa_s"] > 180.0
+
+
+def test_port_turn_in_a_head_on_is_not_compliant(tmp_path):
+    own = track(lambda t: -35.0 if 30 <= t < 200 else 0.0)
+    rec = write_truth(tmp_path, own, lambda t: (2500.0 - 5.0 * t, 20.0, 180.0, 5.0))
+    (e,) = scoring.score(parse(SCENARIO), rec)["encounters"]
+    assert e["situation"] == "head-on"
+    assert e["turn_deg"] == -35.0
+    assert not e["compliant"] and "port" in e["verdict"]
+
+
+def test_collision_is_counted(tmp_path):
+    rec = write_truth(tmp_path, track(lambda t: 0.0), westbound)
+    summary = scoring.score(parse(SCENARIO), rec)
+    (e,) = summary["encounters"]
+    assert summary["collisions"] == 1 and e["collision"]
+    assert e["min_separation_m"] < 10.0
+    assert e["min_separation_t_s"] == 250.0
+    assert [round(c["t_s"]) for c in e["cpa_events"]] == [251]
+    assert not e["compliant"]
+
+
+def test_stand_on_that_alters_early_is_not_compliant(tmp_path):
+    own = track(lambda t: 60.0 if t >= 10 else 0.0)
+    rec = write_truth(tmp_path, own, lambda t: (1250.0, -1000.0 + 4.0 * t, 90.0, 4.0))
+    (e,) = scoring.score(parse(SCENARIO), rec)["encounters"]
+    assert e["situation"] == "crossing-stand-on"
+    assert not e["compliant"] and "before rule 17 allowed" in e["verdict"]
+
+
+def test_path_scores(tmp_path):
+    own = track(lambda t: 90.0 if 100 <= t < 110 else 0.0)  # a 50 m dog-leg
+    rec = write_truth(tmp_path, own, westbound)
+    p = scoring.score(parse(SCENARIO), rec)["path"]
+    assert p["max_cross_track_m"] == 50.0
+    assert p["sailed_m"] == 599 * 5.0  # 600 samples at 5 m/s
+    assert p["extra_distance_m"] == 599 * 5.0 - 3000.0
+    assert p["arrival_t_s"] is None  # 50 m east of the path, 550 m short of its end

@@ -1,0 +1,103 @@
+"""``usv-sitl run`` through the real processes: each basic encounter ends without collision and
+with the COLREGs-correct action, in both modes where the paper's Table III applies; the paper's
+scenario ends without collision; a bad scenario fails fast and starts nothing."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from tests.conftest import CALM, REPO
+
+SPEEDUP = "60"  # the basic encounters are light; the paper's scenario runs at the default
+CASES = [
+    ("head_on", "paper", "head-on"),
+    ("head_on", "colregs", "head-on"),
+    ("crossing_give_way", "paper", "crossing-give-way"),
+    ("crossing_give_way", "colregs", "crossing-give-way"),
+    ("overtaking", "paper", "overtaking"),
+    ("overtaking", "colregs", "overtaking"),
+    ("crossing_stand_on", "colregs", "crossing-stand-on"),  # Table III has no rule 17(a)(ii)
+    ("being_overtaken", "colregs", "being-overtaken"),
+]
+
+
+def sitl(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "usv_sitl.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        cwd=REPO,
+    )
+
+
+@pytest.mark.parametrize(
+    ("scenario", "mode", "situation"), CASES, ids=[f"{c[0]}-{c[1]}" for c in CASES]
+)
+def test_basic_encounter(tmp_path, scenario, mode, situation):
+    out = tmp_path / "run"
+    done = sitl(
+        "run", f"scenarios/{scenario}.toml", "--mode", mode, "--speedup", SPEEDUP, "--out", str(out)
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    summary = json.loads((out / "summary.json").read_text())
+    (encounter,) = summary["encounters"]
+    assert summary["collisions"] == 0
+    assert encounter["situation"] == situation
+    assert encounter["compliant"], encounter["verdict"]
+    for name in (
+        "truth.csv",
+        "tracks.csv",
+        "decisions.jsonl",
+        "ais.nmea",
+        "telemetry.tlog",
+        "usv-plant.log",
+        "usv-ais.log",
+        "usv-autopilot.log",
+        "scenario.toml",
+        "report.png",
+    ):
+        assert (out / name).stat().st_size > 0, name
+
+
+def test_paper_scenario_end_to_end(tmp_path):
+    out = tmp_path / "paper"
+    done = sitl("run", "scenarios/paper_three_ships.toml", "--out", str(out))
+    assert done.returncode == 0, done.stderr[-3000:]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["collisions"] == 0 and summary["near_misses"] == 0
+    assert len(summary["encounters"]) == 3
+    assert summary["path"]["arrival_t_s"] is not None
+    t = summary["tracking"]
+    assert t["track_waiting_rms_m"] < t["last_report_hold_waiting_rms_m"]
+    tlog = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pymavlink.tools.mavlogdump",
+            "--types",
+            "HEARTBEAT",
+            str(out / "telemetry.tlog"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert tlog.returncode == 0 and tlog.stdout.count("HEARTBEAT") > 100
+    rescored = sitl("score", str(out))
+    assert rescored.returncode == 0
+    assert json.loads((out / "summary.json").read_text())["collisions"] == 0
+
+
+def test_bad_scenario_fails_fast_and_starts_nothing(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(CALM.replace("seed = 1", "seed = 1\nsurprise = true"))
+    out = tmp_path / "never"
+    done = sitl("run", str(bad), "--out", str(out), timeout=30.0)
+    assert done.returncode == 2
+    assert "surprise" in done.stderr
+    assert not out.exists()

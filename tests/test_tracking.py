@@ -1,0 +1,123 @@
+"""Tracks: the paper's KF against hand computation, and the tracker's steps."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from autopilot.tracking.filters import Measurement, Noise, PaperCV
+from autopilot.tracking.tracker import SILENCE_S, Tracker
+
+NOISE = Noise(position_m=5.0, paper_sigma_q=0.1)
+
+
+def test_paper_predict_is_a_p_at_plus_q():
+    f = PaperCV(Measurement(0.0, 100.0, 50.0, 4.0, 0.5, 0.6), NOISE)
+    x0, p0 = f.kf.x.copy(), f.kf.P.copy()
+    dt = 3.0
+    a = np.array(
+        [[1, dt, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, 1, dt, 0], [0, 0, 0, 1, 0], [0, 0, 0, 0, 1.0]]
+    )
+    q = np.diag([0.5 * dt**2, dt, 0.5 * dt**2, dt, dt]) * 0.1**2  # eq. 11
+    f.predict(dt)
+    np.testing.assert_allclose(f.kf.x, a @ x0)
+    np.testing.assert_allclose(f.kf.P, a @ p0 @ a.T + q)
+
+
+def test_paper_update_gain_is_eq_5():
+    f = PaperCV(Measurement(0.0, 0.0, 0.0, 3.0, 0.0, 0.0), NOISE)
+    f.predict(10.0)
+    p = f.kf.P.copy()
+    x = f.kf.x.copy()
+    h = np.array([[1.0, 0, 0, 0, 0], [0, 0, 1.0, 0, 0], [0, 0, 0, 0, 1.0]])
+    r = np.eye(3) * 25.0
+    k = p @ h.T @ np.linalg.inv(h @ p @ h.T + r)
+    z = np.array([33.0, 4.0, 0.1])
+    f.update(Measurement(10.0, 33.0, 4.0, None, None, 0.1))
+    np.testing.assert_allclose(f.kf.x, x + k @ (z - h @ x))
+    np.testing.assert_allclose(f.kf.P, (np.eye(5) - k @ h) @ p, atol=1e-9)
+
+
+def straight(t: float, v=(3.0, 4.0)) -> Measurement:
+    return Measurement(t, v[0] * t, v[1] * t, math.hypot(*v), math.atan2(v[1], v[0]), None)
+
+
+@pytest.mark.parametrize("kind", ["imm", "cv-paper"])
+def test_straight_target_is_predicted_through_the_silence(kind):
+    tracker = Tracker(own_mmsi=1, kind=kind)
+    for k in range(20):
+        assert tracker.update(7, straight(10.0 * k)) in ("initiated", "updated")
+    tracker.step(200.0)
+    est = tracker.tracks[7].estimate()
+    assert math.hypot(est.north_m - 600.0, est.east_m - 800.0) < 5.0
+    assert est.sog_m_s == pytest.approx(5.0, abs=0.1)
+
+
+TURN_RATE = math.radians(0.6)
+
+
+def turning(t: float, omega: float = TURN_RATE, speed: float = 5.0) -> Measurement:
+    """A circle at 0.6 deg/s to starboard from the origin, heading north."""
+    chi = omega * t
+    r = speed / omega
+    return Measurement(t, r * math.sin(chi), r * (1 - math.cos(chi)), speed, chi, None)
+
+
+def test_imm_follows_a_turn_better_than_the_paper_cv():
+    errors = {}
+    for kind in ("imm", "cv-paper"):
+        tracker = Tracker(own_mmsi=1, kind=kind)
+        err = []
+        for k in range(40):
+            t = 10.0 * k
+            if k > 5:
+                tracker.step(t)
+                est = tracker.tracks[7].estimate()
+                truth = turning(t)
+                err.append(math.hypot(est.north_m - truth.north_m, est.east_m - truth.east_m))
+            tracker.update(7, turning(t))
+        errors[kind] = float(np.sqrt(np.mean(np.square(err))))
+    assert errors["imm"] < 0.5 * errors["cv-paper"], errors
+
+
+def test_own_ship_late_and_out_of_order_reports():
+    tracker = Tracker(own_mmsi=1)
+    assert tracker.update(1, straight(0.0)) == "own_ship"
+    tracker.update(7, straight(0.0))
+    tracker.update(7, straight(10.0))
+    tracker.step(15.0)  # predicted ahead of the next report's time
+    assert tracker.update(7, straight(12.0)) == "updated"  # late: replayed from t = 10
+    assert tracker.counters["late"] == 1
+    assert tracker.update(7, straight(11.0)) == "out_of_order"
+    est = tracker.tracks[7].estimate()
+    tracker.step(12.0)
+    assert math.hypot(est.north_m - 36.0, est.east_m - 48.0) < 3.0
+
+
+def test_impossible_jump_is_gated_then_reinitiated_if_it_persists():
+    tracker = Tracker(own_mmsi=1)
+    for k in range(5):
+        tracker.update(7, straight(10.0 * k))
+    spoofed = Measurement(50.0, 5000.0, 5000.0, 5.0, 0.9, None)
+    assert tracker.update(7, spoofed) == "gated"
+    assert tracker.update(7, straight(60.0)) == "updated"  # the real ship goes on
+    for k, t in enumerate((70.0, 80.0, 90.0)):
+        jump = Measurement(t, 9000.0 + 30.0 * k, 9000.0, 3.0, 0.0, None)
+        outcome = tracker.update(7, jump)
+    assert outcome == "reinitiated"
+    assert tracker.counters["gated"] == 4
+
+
+def test_silent_tracks_are_deleted_but_a_ship_at_anchor_is_kept():
+    tracker = Tracker(own_mmsi=1)
+    anchored = Measurement(0.0, 100.0, 100.0, 0.0, None, None)
+    tracker.update(8, anchored)
+    tracker.update(9, straight(0.0))
+    for k in range(1, 8):  # the anchored ship reports every 3 min, the other never again
+        tracker.step(180.0 * k - 1.0)
+        tracker.update(8, Measurement(180.0 * k, 100.0, 100.0, 0.0, None, None))
+    assert 8 in tracker.tracks and 9 not in tracker.tracks
+    tracker.step(180.0 * 7 + SILENCE_S + 1.0)
+    assert not tracker.tracks
