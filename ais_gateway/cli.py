@@ -4,16 +4,15 @@ from __future__ import annotations
 
 import argparse
 import logging
-import signal
 import sys
 import time
 from pathlib import Path
-from types import FrameType
 
 from ais_gateway.gateway import Gateway
 from ais_gateway.sources import log_file, network, serial_port, sim
 from ais_gateway.transponder import TransponderBank
 from usv_wire import keys
+from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
 
@@ -45,17 +44,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
-    logging.basicConfig(
-        level=args.log_level.upper(), format="%(asctime)s %(name)s %(levelname)s %(message)s"
-    )
-    stop = False
-
-    def on_signal(signum: int, frame: FrameType | None) -> None:
-        nonlocal stop
-        stop = True
-
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
+    configure_logging(args.log_level)
+    stop = StopFlag()
     try:
         bank = None
         if args.source == "sim":
@@ -74,15 +64,15 @@ def main(argv: list[str] | None = None) -> int:
         last_t = time.time()
         try:
             if bank is not None:
-                last_t = sim.run(session, gateway, bank, lambda: stop)
+                last_t = sim.run(session, gateway, bank, stop)
             elif args.source == "udp":
-                network.run_udp(args.listen, gateway, lambda: stop)
+                network.run_udp(args.listen, gateway, stop)
             elif args.source == "tcp":
-                network.run_tcp(args.address, gateway, lambda: stop)
+                network.run_tcp(args.address, gateway, stop)
             elif args.source == "serial":
-                serial_port.run(args.device, args.baud, gateway, lambda: stop)
+                serial_port.run(args.device, args.baud, gateway, stop)
             else:
-                last_t = log_file.run(args.path, rate, gateway, lambda: stop)
+                last_t = log_file.run(args.path, rate, gateway, stop)
         except (OSError, ValueError) as exc:
             log.error("%s: %s", args.source, exc)
             return 2

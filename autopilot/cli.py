@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import argparse
 import logging
-import signal
 import sys
 from pathlib import Path
-from types import FrameType
 
 from autopilot.core import AutopilotCore, noise_for
 from autopilot.link import CommandRejected, LinkTimeout, VehicleLink
@@ -15,6 +13,7 @@ from autopilot.mission import MissionError, from_qgc_wpl, from_scenario
 from autopilot.node import AutopilotNode
 from usv_wire import keys
 from usv_wire.geodesy import LocalFrame
+from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import Ais, Colav, ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
 
@@ -37,9 +36,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
-    logging.basicConfig(
-        level=args.log_level.upper(), format="%(asctime)s %(name)s %(levelname)s %(message)s"
-    )
+    configure_logging(args.log_level)
     colav, noise, path, frame = Colav(), noise_for(Ais()), None, None
     try:
         if args.scenario:
@@ -52,14 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     except (ScenarioError, MissionError, OSError) as exc:
         log.error("%s", exc)
         return 2
-    stop = False
-
-    def on_signal(signum: int, frame_: FrameType | None) -> None:
-        nonlocal stop
-        stop = True
-
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
+    stop = StopFlag()
     try:
         link = VehicleLink(args.vehicle)
         link.wait_heartbeat()
@@ -76,7 +66,7 @@ def main(argv: list[str] | None = None) -> int:
             token = session.liveliness().declare_token(keys.alive("autopilot", str(args.mmsi)))
             log.info("ready: %s mode, %d waypoints, %.1f m/s", core.mode, len(path), speed)
             try:
-                node.run(lambda: stop)
+                node.run(stop)
             finally:
                 token.undeclare()
             log.info(

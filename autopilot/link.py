@@ -201,13 +201,19 @@ class VehicleLink:
         )
         return float(msg.param_value)
 
-    def set_mode(self, mode: int) -> None:
-        result = self.command(
-            mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, mode
-        )
-        if result != mavlink.MAV_RESULT_ACCEPTED:
-            raise CommandRejected(f"set mode {mode}", result)
-        self.state.mode = mode  # the next heartbeat will say so too
+    def set_mode(self, mode: int, timeout_s: float = 0.0, retry_s: float = 0.5) -> None:
+        """Switch mode; while the vehicle refuses (still initialising), retry for ``timeout_s``."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            result = self.command(
+                mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, mode
+            )
+            if result == mavlink.MAV_RESULT_ACCEPTED:
+                self.state.mode = mode  # the next heartbeat will say so too
+                return
+            if time.monotonic() > deadline:
+                raise CommandRejected(f"set mode {mode}", result)
+            self.pump(retry_s)
 
     def arm(self, timeout_s: float = 60.0, retry_s: float = 1.0) -> None:
         """Arm, retrying while the pre-arm checks refuse; CommandRejected after ``timeout_s``."""

@@ -70,7 +70,7 @@ class AutopilotNode:
         link.pump(0.2)
         while link.state.utc_s is None:  # SYSTEM_TIME gives the vehicle's clock
             link.pump(0.05)
-        link.set_mode(GUIDED)
+        link.set_mode(GUIDED, timeout_s=arm_timeout_s)  # refused while the vehicle initialises
         link.arm(arm_timeout_s)
         self._commanding = True
         log.info("vehicle %d in GUIDED and armed: commanding", link.state.system_id)

@@ -5,12 +5,11 @@ from __future__ import annotations
 import argparse
 import logging
 import math
-import signal
 import sys
-from types import FrameType
 
 from sitl_plant.plant import Plant
 from usv_wire import keys
+from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
 
@@ -68,23 +67,14 @@ def mavlink_urls(specs: list[str], own_mmsis: list[int]) -> dict[int, list[str]]
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
-    logging.basicConfig(
-        level=args.log_level.upper(), format="%(asctime)s %(name)s %(levelname)s %(message)s"
-    )
+    configure_logging(args.log_level)
     try:
         scenario = load(args.scenario)
         urls = mavlink_urls(args.mavlink, [o.mmsi for o in scenario.own_ships])
     except (ScenarioError, ValueError) as exc:
         log.error("%s", exc)
         return 2
-    stop = False
-
-    def on_signal(signum: int, frame: FrameType | None) -> None:
-        nonlocal stop
-        stop = True
-
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
+    stop = StopFlag()
     with zenoh_options(args).open() as session:
         try:
             plant = Plant(scenario, urls, session, args.speedup)
@@ -99,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
             args.speedup,
         )
         try:
-            stats = plant.run(args.duration, lambda: stop, args.realtime_until_armed)
+            stats = plant.run(args.duration, stop, args.realtime_until_armed)
         finally:
             token.undeclare()
             plant.close()

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from usv_sitl import batch, launcher
 from usv_sitl.processes import ProcessDied
+from usv_wire.process import configure_logging
 from usv_wire.scenario import ScenarioError, load
 
 log = logging.getLogger("usv-sitl")
@@ -64,7 +65,7 @@ def _print_summary(folder: Path, summary: dict) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
-    logging.basicConfig(level=args.log_level.upper(), format="%(asctime)s %(name)s %(message)s")
+    configure_logging(args.log_level)
     if args.command in ("score", "report"):
         if not (args.folder / "scenario.toml").exists():
             log.error("%s: not a run folder (no scenario.toml)", args.folder)
