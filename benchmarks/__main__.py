@@ -6,7 +6,7 @@ import argparse
 import importlib
 import logging
 
-SUITES = ["plant", "ais", "tracking", "batch"]
+SUITES = ["plant", "ais", "tracking", "batch", "repeatability"]
 
 
 def main() -> None:

@@ -4,6 +4,7 @@ over the plant's truth, each delivering to a Zenoh subscriber in this (another) 
 from __future__ import annotations
 
 import itertools
+import os
 import socket
 import sys
 import threading
@@ -162,3 +163,20 @@ def test_file_replay_of_a_recording(tmp_path, rate):
     assert proc.proc.wait(60) == 0
     proc.stop()
     assert "positions=141" in proc.tail()
+
+
+def test_serial_source_on_a_pseudo_terminal(tmp_path):
+    """A receiver on a serial port, played by a pty pair: the gateway opens the slave side."""
+    master, slave = os.openpty()
+    proc, endpoint = start_gateway(tmp_path, "serial", os.ttyname(slave), "--baud", "38400")
+    probe = Probe(endpoint, keys.AIS_POSITION_ALL, AisPosition)
+    try:
+        probe.wait_connected(keys.alive("ais", "serial"))
+        os.write(master, ("\r\n".join(FEED) + "\r\n").encode())
+        assert probe.wait_for(lambda items: len(items) >= expected_positions())
+        assert {p.source for p in probe.items} == {"serial"}
+    finally:
+        probe.close()
+        assert proc.stop() == 0
+        os.close(master)
+        os.close(slave)

@@ -100,3 +100,105 @@ def test_ground_station_takes_over_and_hands_back(running):
     assert gcs.command(176, 1, 15) == 0  # back to GUIDED
     autopilot.wait_until(lambda: "commanding again" in autopilot.tail(), 20.0, "resuming")
     assert truth.wait_for(lambda ts: ts[-1].t_s > t_hold + 30.0 and ts[-1].sog_m_s > 4.0, 60.0)
+
+
+def test_link_semantics_mission_download_and_ais_forwarding(tmp_path):
+    """The façade alone: a course of 200 deg makes the boat go ahead on 200 deg; the vehicle's
+    mission is what the autopilot would follow; AIS_VESSEL reaches the ground station."""
+    from autopilot.link import GUIDED, VehicleLink
+    from tests.test_ground_stations import WAYPOINTS_NE
+    from usv_wire.geodesy import LocalFrame
+
+    gcs_port = free_udp_port()
+    plant, port, _ = start_plant(tmp_path, CALM, "--mavlink", f"udpout:127.0.0.1:{gcs_port}")
+    gcs = Client(f"udpin:127.0.0.1:{gcs_port}")
+    link = VehicleLink(f"tcp:127.0.0.1:{port}")
+    frame = LocalFrame(38.0, 121.0)
+    try:
+        link.wait_heartbeat()
+        assert gcs.pump(lambda: "HEARTBEAT" in gcs.last, 20.0)
+        items = [frame.to_geodetic(n, e) for n, e in WAYPOINTS_NE]
+        gcs.send(gcs.codec.mission_count_encode(1, 1, len(items), 0))
+        for _ in items:
+            assert gcs.pump(lambda: bool(gcs.seen["MISSION_REQUEST_INT"]), 10.0)
+            seq = gcs.seen["MISSION_REQUEST_INT"].pop().seq
+            lat, lon = items[seq]
+            gcs.send(
+                gcs.codec.mission_item_int_encode(
+                    1, 1, seq, 3, 16, 0, 1, 0, 0, 0, 0, round(lat * 1e7), round(lon * 1e7), 0, 0
+                )
+            )
+        assert gcs.pump(lambda: "MISSION_ACK" in gcs.last, 10.0)
+        mission = link.download_mission()
+        assert len(mission) == 4  # home + 3 waypoints
+        assert frame.to_local(*mission[2]) == pytest.approx(WAYPOINTS_NE[2], abs=0.1)
+
+        link.request_streams()
+        assert link.read_param("WP_SPEED") == pytest.approx(5.0)
+        link.set_mode(GUIDED, timeout_s=10.0)
+        link.arm(timeout_s=10.0)
+        start = link.state.utc_s
+        next_send = start
+        while link.state.utc_s < start + 60.0:
+            if link.state.utc_s >= next_send:
+                link.send_course_speed(200.0, 3.0)
+                link.send_ais_vessel(211000042, 38.01, 121.01, 90.0, 4.0, "OB42")
+                next_send = link.state.utc_s + 0.25
+            link.pump(0.005)
+        assert link.state.course_deg == pytest.approx(200.0, abs=5.0)
+        assert link.state.speed_m_s == pytest.approx(3.0, abs=0.2)
+        assert gcs.pump(lambda: bool(gcs.seen["AIS_VESSEL"]), 10.0)
+        assert gcs.seen["AIS_VESSEL"][-1].MMSI == 211000042
+    finally:
+        link.close()
+        gcs.close()
+        assert plant.stop() == 0
+
+
+def test_autopilot_waits_for_a_restarted_vehicle_and_takes_command_again(tmp_path):
+    plant, port, zport = start_plant(tmp_path, PATH, "--realtime-until-armed")
+    endpoint = f"tcp/127.0.0.1:{zport}"
+    argv = [
+        sys.executable,
+        "-m",
+        "autopilot.cli",
+        "--vehicle",
+        f"tcp:127.0.0.1:{port}",
+        "--mmsi",
+        str(MMSI),
+        "--scenario",
+        str(tmp_path / "scenario.toml"),
+        "--zenoh-connect",
+        endpoint,
+    ]
+    autopilot = ManagedProcess("usv-autopilot", argv, tmp_path / "autopilot.log")
+    try:
+        autopilot.wait_until(lambda: "ready:" in autopilot.tail(), 60.0, "ready")
+        assert plant.stop() == 0
+        autopilot.wait_until(lambda: "waiting for it" in autopilot.tail(), 30.0, "noticing")
+        again = tmp_path / "again"
+        again.mkdir()
+        argv2 = [
+            sys.executable,
+            "-m",
+            "sitl_plant.cli",
+            "--scenario",
+            str(tmp_path / "scenario.toml"),
+            "--speedup",
+            "20",
+            "--mavlink",
+            f"tcpin:127.0.0.1:{port}",
+            "--zenoh-listen",
+            endpoint,
+            "--realtime-until-armed",
+        ]
+        plant = ManagedProcess("usv-plant", argv2, again / "plant.log")
+        autopilot.wait_until(
+            lambda: autopilot.tail(60).count("in GUIDED and armed: commanding") >= 2,
+            60.0,
+            "commanding the new vehicle",
+        )
+        plant.wait_until(lambda: "armed at" in plant.tail(), 30.0, "armed")
+    finally:
+        autopilot.stop()
+        plant.stop()

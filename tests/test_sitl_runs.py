@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -101,3 +102,33 @@ def test_bad_scenario_fails_fast_and_starts_nothing(tmp_path):
     assert done.returncode == 2
     assert "surprise" in done.stderr
     assert not out.exists()
+
+
+def test_a_dying_process_stops_the_run_and_is_named(tmp_path):
+    scenario = tmp_path / "long.toml"
+    scenario.write_text((REPO / "scenarios" / "head_on.toml").read_text())
+    run = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "usv_sitl.cli",
+            "run",
+            str(scenario),
+            "--speedup",
+            "5",
+            "--out",
+            str(tmp_path / "run"),
+        ],
+        cwd=REPO,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    log = tmp_path / "run" / "usv-autopilot.log"
+    deadline = time.monotonic() + 60.0
+    while time.monotonic() < deadline and "ready:" not in (log.read_text() if log.exists() else ""):
+        time.sleep(0.1)
+    subprocess.run(["pkill", "-KILL", "-f", f"autopilot.cli .*{scenario}"], check=True)
+    _, err = run.communicate(timeout=60)
+    assert run.returncode == 1
+    assert "usv-autopilot exited with code -9" in err
+    assert "last lines of" in err

@@ -243,10 +243,12 @@ def path_scores(scenario: Scenario, rec: Record) -> dict[str, float | None]:
         dists = np.minimum(dists, np.linalg.norm(pts - (a + u[:, None] * ab), axis=1))
     sailed = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
     planned = float(np.sum(np.linalg.norm(np.diff(wps, axis=0), axis=1)))
-    # arrived: inside the acceptance radius of the last waypoint, or past it along the last leg
+    # arrived: inside the acceptance radius of the last waypoint (plus the second between truth
+    # samples at the speed sailed), or past it along the last leg
     a, b = wps[-2], wps[-1]
     along = ((pts - a) @ (b - a)) / max(float(np.linalg.norm(b - a)), 1e-9)
-    near = np.linalg.norm(pts - b, axis=1) <= scenario.colav.acceptance_radius_m
+    reach = scenario.colav.acceptance_radius_m + own["sog_m_s"] * 1.0
+    near = np.linalg.norm(pts - b, axis=1) <= reach
     arrived = np.nonzero(near | (along >= np.linalg.norm(b - a)))[0]
     return {
         "max_cross_track_m": round(float(dists.max()), 1),

@@ -9,9 +9,12 @@ from sitl_plant.controllers import clamp
 from sitl_plant.vehicle.endpoint import LinkState, VehicleEndpoint
 from sitl_plant.vehicle.telemetry import Snapshot
 from sitl_plant.world import Vessel, World
-from usv_wire.mavlink_io import Transport
+from usv_wire.mavlink_io import Message, Transport
 
 log = logging.getLogger(__name__)
+
+#: Broadcast messages from one link that the vehicle forwards to its other links.
+ROUTED = frozenset({"AIS_VESSEL"})
 
 
 class SnapshotSource:
@@ -67,9 +70,19 @@ class VehicleLinks:
         n = 0
         for transport, link in self.transports:
             for msg in transport.poll():
+                if msg.get_type() in ROUTED:
+                    self._route(transport, msg)
                 self.endpoint.handle(link, msg, t_s)
                 n += 1
         return n
+
+    def _route(self, source: Transport, msg: Message) -> None:
+        """What ArduPilot's MAVLink routing does for these: pass them on to the other links
+        (a companion's AIS_VESSEL reaches the ground station)."""
+        data = msg.get_msgbuf()
+        for transport, _ in self.transports:
+            if transport is not source:
+                transport.send_bytes(bytes(data))
 
     def fds(self) -> list[int]:
         return [fd for t, _ in self.transports if (fd := t.fileno()) >= 0]
