@@ -24,9 +24,11 @@ def main() -> None:
                 s = launcher.score_folder(out)
             c = s["colregs_compliant"]
             verdicts = "; ".join(e["verdict"] for e in s["encounters"])
-            print(f"  {scenario.name:20s} {mode:8s} arrived={result.arrived!s:5s} "
-                  f"collisions={s['collisions']} near={s['near_misses']} "
-                  f"min={s['min_separation_m']} m compliant={c['count']}/{c['total']} | {verdicts}")
+            print(
+                f"  {scenario.name:20s} {mode:8s} arrived={result.arrived!s:5s} "
+                f"collisions={s['collisions']} near={s['near_misses']} "
+                f"min={s['min_separation_m']} m compliant={c['count']}/{c['total']} | {verdicts}"
+            )
 
 
 if __name__ == "__main__":

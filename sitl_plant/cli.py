@@ -89,15 +89,15 @@ def main(argv: list[str] | None = None) -> int:
             args.speedup,
         )
         try:
-            stats = plant.run(args.duration, stop, args.realtime_until_armed)
+            plant.run(args.duration, stop, args.realtime_until_armed)
         finally:
             token.undeclare()
             plant.close()
-        _report(plant, stats)
+        _report(plant)
     return 0
 
 
-def _report(plant: Plant, stats: object) -> None:
+def _report(plant: Plant) -> None:
     s = plant.stats
     log.info(
         "ran %.1f s of sim time in %.1f s wall (%.1fx; %d steps; clock slipped %.1f s); "

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import zenoh
 
@@ -19,7 +19,6 @@ class ZenohOptions:
     connect: tuple[str, ...] = ()
     multicast: bool = False
     config_file: str | None = None
-    extra: dict[str, object] = field(default_factory=dict)
 
     def config(self) -> zenoh.Config:
         conf = zenoh.Config.from_file(self.config_file) if self.config_file else zenoh.Config()
@@ -29,8 +28,6 @@ class ZenohOptions:
             conf.insert_json5("listen/endpoints", json.dumps(list(self.listen)))
         if self.connect:
             conf.insert_json5("connect/endpoints", json.dumps(list(self.connect)))
-        for key, value in self.extra.items():
-            conf.insert_json5(key, json.dumps(value))
         return conf
 
     def open(self) -> zenoh.Session:
