@@ -23,15 +23,7 @@ PATH = CALM.replace(
 MMSI = 999000001
 
 
-@pytest.fixture
-def running(tmp_path):
-    gcs_port = free_udp_port()
-    plant, port, zport = start_plant(
-        tmp_path, PATH, "--mavlink", f"udpout:127.0.0.1:{gcs_port}", "--realtime-until-armed"
-    )
-    endpoint = f"tcp/127.0.0.1:{zport}"
-    decisions = Probe(endpoint, keys.usv_decision(MMSI), Decision)
-    truth = Probe(endpoint, keys.truth(MMSI), Truth)
+def start_autopilot(tmp_path, port: int, endpoint: str) -> ManagedProcess:
     argv = [
         sys.executable,
         "-m",
@@ -47,6 +39,19 @@ def running(tmp_path):
     ]
     autopilot = ManagedProcess("usv-autopilot", argv, tmp_path / "autopilot.log")
     autopilot.wait_until(lambda: "ready:" in autopilot.tail(), 60.0, "ready")
+    return autopilot
+
+
+@pytest.fixture
+def running(tmp_path):
+    gcs_port = free_udp_port()
+    plant, port, zport = start_plant(
+        tmp_path, PATH, "--mavlink", f"udpout:127.0.0.1:{gcs_port}", "--realtime-until-armed"
+    )
+    endpoint = f"tcp/127.0.0.1:{zport}"
+    decisions = Probe(endpoint, keys.usv_decision(MMSI), Decision)
+    truth = Probe(endpoint, keys.truth(MMSI), Truth)
+    autopilot = start_autopilot(tmp_path, port, endpoint)
     gcs = Client(f"udpin:127.0.0.1:{gcs_port}")
     yield plant, autopilot, decisions, truth, gcs
     gcs.close()
@@ -158,22 +163,8 @@ def test_link_semantics_mission_download_and_ais_forwarding(tmp_path):
 def test_autopilot_waits_for_a_restarted_vehicle_and_takes_command_again(tmp_path):
     plant, port, zport = start_plant(tmp_path, PATH, "--realtime-until-armed")
     endpoint = f"tcp/127.0.0.1:{zport}"
-    argv = [
-        sys.executable,
-        "-m",
-        "autopilot.cli",
-        "--vehicle",
-        f"tcp:127.0.0.1:{port}",
-        "--mmsi",
-        str(MMSI),
-        "--scenario",
-        str(tmp_path / "scenario.toml"),
-        "--zenoh-connect",
-        endpoint,
-    ]
-    autopilot = ManagedProcess("usv-autopilot", argv, tmp_path / "autopilot.log")
+    autopilot = start_autopilot(tmp_path, port, endpoint)
     try:
-        autopilot.wait_until(lambda: "ready:" in autopilot.tail(), 60.0, "ready")
         assert plant.stop() == 0
         autopilot.wait_until(lambda: "waiting for it" in autopilot.tail(), 30.0, "noticing")
         again = tmp_path / "again"
