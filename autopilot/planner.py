@@ -43,7 +43,7 @@ from usv_wire.scenario import Colav
 #: ``REVIEW_S`` and eased back towards the path as the encounter resolves.
 HOLD_S = 60.0
 REVIEW_S = 10.0
-EASE_FRACTIONS = (1.0, 0.75, 0.5, 0.25)
+EASE_FRACTIONS = (1.0, 0.75, 0.5, 0.25, 0.0)  # 0.0: same course, speed back if safe
 NOT_ACTING_COURSE_RAD = math.radians(10.0)
 NOT_ACTING_SPEED_FRACTION = 0.25
 
