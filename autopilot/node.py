@@ -141,11 +141,15 @@ class AutopilotNode:
             self._decision_pub.put(Codec.encode(decision))
             self._last_decision = decision
             log.info("%s: %s", decision.behaviour, decision.reason)
-        if now >= self._next_tracks:
-            self._tracks_pub.put(Codec.encode(self.core.tracks_message(now)))
+        tracks_due, ais_due = now >= self._next_tracks, now >= self._next_ais
+        if not (tracks_due or ais_due):
+            return
+        tracks = self.core.tracks_message(now)  # once, for Zenoh and for the vehicle
+        if tracks_due:
+            self._tracks_pub.put(Codec.encode(tracks))
             self._next_tracks = now + TRACKS_PERIOD_S
-        if now >= self._next_ais:
-            for t in self.core.tracks_message(now).tracks:
+        if ais_due:
+            for t in tracks.tracks:
                 self.link.send_ais_vessel(t.mmsi, t.lat_deg, t.lon_deg, t.cog_deg, t.sog_m_s)
             self._next_ais = now + AIS_VESSEL_PERIOD_S
 

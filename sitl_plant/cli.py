@@ -124,12 +124,13 @@ def _report(plant: Plant) -> None:
         )
     for endpoint, links in zip(plant.endpoints, plant.links, strict=True):
         log.info(
-            "vehicle %d: mode %s, armed %s; handled %s; unknown %s; bad data %d",
+            "vehicle %d: mode %s, armed %s; handled %s; unknown %s; refused %s; bad data %d",
             endpoint.system_id,
             endpoint.firmware.mode.name,
             endpoint.firmware.armed,
             dict(endpoint.handled),
             dict(endpoint.unknown),
+            dict(endpoint.refused),
             links.bad_data(),
         )
 

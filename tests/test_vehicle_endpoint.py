@@ -305,6 +305,8 @@ def test_unmasked_acceleration_is_refused_with_statustext(bench):
     bench.gcs.take("STATUSTEXT")
     stream(bench, velocity_target(bench, 0.0, 3.0, mask=VEL_ONLY & ~0b111000000), 5.0)
     assert any("acceleration" in t.text for t in bench.gcs.take("STATUSTEXT"))
+    assert bench.endpoint.refused["Guided: acceleration targets not supported"] == 20
+    assert not bench.endpoint.unknown
     assert bench.firmware.guided.value == "none"
 
 

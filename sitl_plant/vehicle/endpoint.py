@@ -55,7 +55,8 @@ class VehicleEndpoint:
         self.system_id = system_id
         self.snapshot = snapshot
         self.links: list[LinkState] = []
-        self.unknown: Counter[str] = Counter()
+        self.unknown: Counter[str] = Counter()  # messages we do not model, by type
+        self.refused: Counter[str] = Counter()  # setpoints refused, by reason
         self.handled: Counter[str] = Counter()
         self._upload_link: LinkState | None = None
         self._handlers: dict[str, Callable[[LinkState, Message, float], None]] = {
@@ -378,9 +379,9 @@ class VehicleEndpoint:
             self._text_once(refusal)
 
     def _text_once(self, text: str) -> None:
-        if self.unknown[text] == 0:
+        if self.refused[text] == 0:
             self.broadcast_text(text, mavlink.MAV_SEVERITY_WARNING)
-        self.unknown[text] += 1
+        self.refused[text] += 1
 
     # -- outbound -------------------------------------------------------------------------------
 
