@@ -107,3 +107,19 @@ def test_path_scores(tmp_path):
     assert p["sailed_m"] == 599 * 5.0  # 600 samples at 5 m/s
     assert p["extra_distance_m"] == 599 * 5.0 - 3000.0
     assert p["arrival_t_s"] is None  # 50 m east of the path, 550 m short of its end
+
+
+def test_a_start_up_speed_dip_is_not_the_action(tmp_path):
+    """The boat coasts for the seconds before its companion arms it; the turn that follows is
+    the action, and it is what is judged."""
+    turn = track(lambda t: 40.0 if 20 <= t < 300 else 0.0)
+
+    def own(t: float):
+        n, e, c, s = turn(t)
+        return n, e, c, 3.5 if 1 <= t <= 3 else s
+
+    rec = write_truth(tmp_path, own, westbound)
+    (e,) = scoring.score(parse(SCENARIO), rec)["encounters"]
+    assert e["turn_deg"] == 40.0
+    assert e["action_t_s"] == 20.0  # the turn, not the dip at 1 s
+    assert e["compliant"]

@@ -10,9 +10,10 @@ Per own ship / target pair:
 * the situation at first risk, classified from the true states with the rules' geometry
   (``autopilot.colregs.encounters``: both relative bearings), risk meaning a true DCPA below
   ``colav.dcpa_m`` within ``colav.tcpa_s``;
-* the action taken between first risk and CPA: the largest course change against the course at
-  first risk (positive to starboard), the speed change, and when the action began (the first
-  moment the course differs by more than 10 deg or the speed by more than 20 %) before the CPA;
+* the action taken between first risk and CPA: the first alteration of course against the course
+  at first risk (positive to starboard), the speed change, and when the action began (the first
+  moment the course differs by more than 10 deg, or the speed by more than 20 % for 10 s) before
+  the CPA;
 * a verdict for the rule that applies, with its reason.
 
 Verdicts. Give way (rules 13-16): compliant if the vessel kept at least the near-miss distance,
@@ -39,6 +40,7 @@ from usv_wire.scenario import Scenario
 ACTION_COURSE_DEG = 10.0
 ACTION_SPEED_FRACTION = 0.2
 SUBSTANTIAL_COURSE_DEG = 20.0
+SUSTAINED_S = 10  # samples at 1 Hz
 #: Stand-on action counts as early only beyond 1.2 x ``colav.stand_on_tcpa_s`` of true TCPA:
 #: the autopilot judges from AIS tracks, not from the truth, and the rule asks for "as soon as".
 STAND_ON_MARGIN = 1.2
@@ -139,11 +141,12 @@ def encounter(scenario: Scenario, rec: Record, target: int) -> Encounter:
         [math.degrees(wrap_pi(math.radians(x - course0))) for x in own["cog_deg"][oi[i0 : end + 1]]]
     )
     dspeed = own["sog_m_s"][oi[i0 : end + 1]] - speed0
-    acted = np.nonzero(
-        (np.abs(dcourse) > ACTION_COURSE_DEG) | (dspeed < -ACTION_SPEED_FRACTION * max(speed0, 0.5))
-    )[0]
+    turned = np.abs(dcourse) > ACTION_COURSE_DEG
+    slowed = _sustained(dspeed < -ACTION_SPEED_FRACTION * max(speed0, 0.5), SUSTAINED_S)
+    acted = np.nonzero(turned | slowed)[0]
     action_t = float(times[i0 + acted[0]]) if len(acted) else None
-    turn = initial_alteration(dcourse, int(acted[0])) if len(acted) else 0.0
+    first_turn = np.nonzero(turned)[0]
+    turn = initial_alteration(dcourse, int(first_turn[0])) if len(first_turn) else 0.0
     # how long before the CPA the action came: the true TCPA of the motion just before it
     tcpa_at_action = None
     if len(acted):
@@ -170,6 +173,15 @@ def encounter(scenario: Scenario, rec: Record, target: int) -> Encounter:
         compliant=ok,
         verdict=why,
     )
+
+
+def _sustained(mask: np.ndarray, samples: int) -> np.ndarray:
+    """True where ``mask`` holds for ``samples`` consecutive samples from there on (a speed
+    change that lasts, not the dip of a boat coasting for the seconds before it is armed)."""
+    if len(mask) < samples:
+        return np.zeros_like(mask)
+    run = np.convolve(mask.astype(int), np.ones(samples, dtype=int), mode="valid") == samples
+    return np.concatenate([run, np.zeros(samples - 1, dtype=bool)])
 
 
 def initial_alteration(dcourse: np.ndarray, start: int) -> float:
