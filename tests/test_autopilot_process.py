@@ -74,8 +74,11 @@ def test_follows_the_mission_and_holds_at_the_end(running):
         autopilot.tail()
     )
     steady = [t for t in truth.items if t.t_s > 30.0]
-    worst = max(cross_track(t.north_m, t.east_m) for t in steady)
-    assert worst < 15.0, worst
+    on_legs = [t for t in steady if math.hypot(t.north_m - 800.0, t.east_m) > 150.0]
+    # on the legs the boat holds the line; at the corner it switches 50 m early (the acceptance
+    # radius) and may cut it by up to 50 m * sin 45 deg
+    assert max(cross_track(t.north_m, t.east_m) for t in on_legs) < 5.0
+    assert max(cross_track(t.north_m, t.east_m) for t in steady) < 50.0 * math.sin(math.pi / 4)
     assert gcs.pump(
         lambda: gcs.last.get("HEARTBEAT") is not None and gcs.last["HEARTBEAT"].custom_mode == 4
     )
