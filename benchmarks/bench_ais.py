@@ -13,7 +13,7 @@ from ais_gateway.gateway import Gateway
 from usv_sitl.processes import free_port
 from usv_wire.session import ZenohOptions
 
-SHARED_AIS = Path(__file__).resolve().parent.parent.parent / "shared" / "ais"
+AIS_DATA = Path(__file__).resolve().parent.parent / "tests" / "data" / "ais"
 REPEAT = 40
 
 
@@ -21,7 +21,7 @@ def sentences() -> list[str]:
     """The single-sentence AIS lines of the real recordings that pyais decodes without error."""
     out = []
     for name in ("pyais_nmea_data_sample.txt", "gpsd_ais-nmea.log"):
-        for line in (SHARED_AIS / name).read_text(errors="replace").splitlines():
+        for line in (AIS_DATA / name).read_text(errors="replace").splitlines():
             if line.startswith("!AIVDM,1,1,"):
                 try:
                     decode(line)

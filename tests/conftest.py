@@ -13,7 +13,8 @@ from usv_wire.mavlink_io import Message, new_codec
 from usv_wire.scenario import Scenario, parse
 
 REPO = Path(__file__).resolve().parent.parent
-SHARED_AIS = REPO.parent / "shared" / "ais"
+#: The real AIS recordings the repository carries (sources and licences in SOURCES.md there).
+AIS_DATA = REPO / "tests" / "data" / "ais"
 
 CALM = """
 name = "calm"

@@ -7,12 +7,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ais_gateway.nmea import AisDecoder
-from tests.conftest import SHARED_AIS
+from tests.conftest import AIS_DATA
 from usv_wire.schemas import AisPosition, NmeaSample
 
 VALID = [
     line
-    for line in (SHARED_AIS / "pyais_nmea_data_sample.txt").read_text().splitlines()
+    for line in (AIS_DATA / "pyais_nmea_data_sample.txt").read_text().splitlines()
     if line.startswith("!AIVDM,1,1,") and ",,0*" not in line
 ][:200]
 

@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from tests.conftest import SHARED_AIS
+from tests.conftest import AIS_DATA
 from tests.test_plant_process import WINDY, start_plant
 from tests.zenoh_probe import Probe
 from usv_sitl.processes import ManagedProcess, free_port
@@ -21,7 +21,7 @@ from usv_wire.schemas import AisPosition, AisStatus, NmeaSample
 
 FEED = [
     line
-    for line in (SHARED_AIS / "gpsd_ais-nmea.log").read_text().splitlines()
+    for line in (AIS_DATA / "gpsd_ais-nmea.log").read_text().splitlines()
     if line and not line.startswith("#")
 ]
 

@@ -1,4 +1,5 @@
-"""The decoder on the real recordings in ../shared/ais/ (read from there, never copied).
+"""The decoder on the real recordings in tests/data/ais/ (copied unchanged; sources and licences
+in SOURCES.md there, checksums in SHA256SUMS, checked below).
 
 Expected counts were established by an independent decoder, gpsd 3.22's ``gpsdecode -j`` (Debian
 package gpsd-clients), and agree with it message for message, except where gpsd differs by
@@ -11,13 +12,14 @@ part is missing from the file (20) are each what gpsd shows too.
 
 from __future__ import annotations
 
+import hashlib
 import re
 from pathlib import Path
 
 import pytest
 
 from ais_gateway.nmea import AisDecoder
-from tests.conftest import SHARED_AIS
+from tests.conftest import AIS_DATA
 from usv_wire.schemas import AisPosition, AisStatic
 
 EXPECTED = {
@@ -107,7 +109,7 @@ def decode_file(path: Path) -> tuple[AisDecoder, list]:
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_recording_counts_match_the_independent_decode(name):
-    decoder, outputs = decode_file(SHARED_AIS / name)
+    decoder, outputs = decode_file(AIS_DATA / name)
     counters = decoder.counters
     for key, value in EXPECTED[name].items():
         assert counters[key] == value, key
@@ -138,7 +140,7 @@ def test_not_available_values_become_none():
 
 def test_type_24_part_3_is_rejected_alone():
     decoder = AisDecoder("t")
-    lines = (SHARED_AIS / "gpsd_ais-18-27.log").read_text().splitlines()[4:8]
+    lines = (AIS_DATA / "gpsd_ais-18-27.log").read_text().splitlines()[4:8]
     outputs = [o for line in lines for o in decoder.feed(line, 0.0)]
     assert decoder.counters["undecodable:UnknownPartNoException"] == 1
     assert [type(o).__name__ for o in outputs if not hasattr(o, "sentence")] == [
@@ -192,7 +194,7 @@ def expected_blocks(path: Path) -> list[tuple[list[str], dict[str, str]]]:
 
 def test_gpsd_sample_fields_match_the_expected_values():
     checked = 0
-    for sentences, fields in expected_blocks(SHARED_AIS / "gpsd_sample.aivdm"):
+    for sentences, fields in expected_blocks(AIS_DATA / "gpsd_sample.aivdm"):
         decoder = AisDecoder("t")
         reports = [
             o
@@ -219,3 +221,16 @@ def test_gpsd_sample_fields_match_the_expected_values():
                 assert got == pytest.approx(float(want), abs=1e-6), (sentences, key)
             checked += 1
     assert checked >= 60  # every position and static sentence with noaadata-style comments
+
+
+def test_the_recordings_are_the_published_files_unchanged():
+    """Each recording is byte for byte the file its project published (SOURCES.md), with the
+    licence it came under beside it."""
+    sums = dict(
+        reversed(line.split()) for line in (AIS_DATA / "SHA256SUMS").read_text().splitlines()
+    )
+    assert set(sums) == set(EXPECTED) | {"gpsd_sample.aivdm"}
+    for name, digest in sums.items():
+        assert hashlib.sha256((AIS_DATA / name).read_bytes()).hexdigest() == digest, name
+    for licence in ("gpsd_COPYING", "pyais_LICENSE"):
+        assert (AIS_DATA / licence).stat().st_size > 500, licence

@@ -12,6 +12,7 @@ import time
 import pytest
 
 from tests.conftest import CALM, REPO
+from tests.test_report import check_run_folder
 
 SPEEDUP = "60"  # the basic encounters are light; the paper's scenario runs at the default
 CASES = [
@@ -75,6 +76,7 @@ def test_paper_scenario_end_to_end(tmp_path):
     assert summary["path"]["arrival_t_s"] is not None
     t = summary["tracking"]
     assert t["track_waiting_rms_m"] < t["last_report_hold_waiting_rms_m"]
+    assert check_run_folder(out) <= 180.0  # both course curves of report.png on one scale
     tlog = subprocess.run(
         [
             sys.executable,

@@ -14,6 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
 from usv_sitl.record import Record
 from usv_wire.scenario import Scenario
@@ -88,9 +89,29 @@ def _trajectories(
     ax.grid(alpha=0.3)
 
 
-def _unwrapped(degrees: Sequence[float] | np.ndarray) -> np.ndarray:
-    """Courses without the jumps at north (so a turn through 360 reads as a turn)."""
-    return np.degrees(np.unwrap(np.radians(np.asarray(degrees, dtype=float))))
+def unwrapped(degrees: Sequence[float] | np.ndarray) -> np.ndarray:
+    """Courses without the jumps at north (so a turn through 360 reads as a turn), moved by
+    whole turns so that their median lies in [0, 360)."""
+    values = np.degrees(np.unwrap(np.radians(np.asarray(degrees, dtype=float))))
+    if len(values) == 0:
+        return values
+    return values - 360.0 * math.floor(float(np.median(values)) / 360.0)
+
+
+def unwrapped_against(
+    t_s: Sequence[float] | np.ndarray,
+    degrees: Sequence[float] | np.ndarray,
+    ref_t_s: np.ndarray,
+    ref_deg: np.ndarray,
+) -> np.ndarray:
+    """``degrees`` moved by whole turns onto the branch of an unwrapped reference curve, so two
+    courses drawn on one axis never look more than 180 deg apart when they are not: each value
+    is put within 180 deg of the reference at its own time."""
+    values = np.asarray(degrees, dtype=float)
+    if len(ref_t_s) == 0:
+        return unwrapped(values)
+    ref = np.interp(np.asarray(t_s, dtype=float), ref_t_s, ref_deg)
+    return ref + (values - ref + 180.0) % 360.0 - 180.0
 
 
 def _frame_pair(ax: Axes, rec: Record, pair: tuple[int, int], window: tuple[float, float]) -> None:
@@ -108,24 +129,15 @@ def _frame_pair(ax: Axes, rec: Record, pair: tuple[int, int], window: tuple[floa
         ax.set_aspect("equal", adjustable="box")
 
 
-def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
-    mmsis = sorted(rec.truth, key=lambda m: (rec.roles[m] != "own", m))
-    palette = ["tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown"]
-    colours = {m: palette[i % len(palette)] for i, m in enumerate(mmsis)}
-    encounters = [e for e in summary["encounters"] if e["first_risk_t_s"] is not None]
-    n_zoom = max(len(encounters), 1)
-    fig = plt.figure(figsize=(16, 10 + 3 * math.ceil(n_zoom / 3)))
-    grid = fig.add_gridspec(3 + math.ceil(n_zoom / 3), 3)
-    ax = fig.add_subplot(grid[0:2, 0:2])
-    _trajectories(ax, scenario, rec, colours)
-    ax.set_title(
-        f"{scenario.name}: trajectories (solid, dots every {TIME_MARK_S:.0f} s), AIS reports "
-        "(points), KF tracks (dashed)",
-        fontsize=9,
-    )
-    ax.legend(fontsize=7, loc="best")
-    text = fig.add_subplot(grid[0, 2])
-    text.axis("off")
+TEXT_LINE_IN = 0.14  # one 8 pt line of the summary panel, in inches
+FIG_WIDTH_IN = 16.0
+TOP_HEIGHT_IN = 8.0  # trajectories, and beside them the summary and the separations
+COURSE_HEIGHT_IN = 3.0
+ZOOM_HEIGHT_IN = 4.0
+ZOOMS_PER_ROW = 3
+
+
+def summary_lines(scenario: Scenario, summary: dict) -> list[str]:
     c = summary["colregs_compliant"]
     lines = [
         f"collisions: {summary['collisions']}   near misses: {summary['near_misses']}",
@@ -138,12 +150,13 @@ def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
     ]
     for e in summary["encounters"]:
         lines.append(f"{_label(scenario, e['target_mmsi'])}: {e['verdict']}")
-    text.text(0, 1, "\n".join(lines), va="top", fontsize=8, wrap=True)
+    return lines
 
-    sep = fig.add_subplot(grid[1, 2])
+
+def _separations(ax: Axes, scenario: Scenario, rec: Record, colours: dict[int, str]) -> None:
     own = rec.truth[rec.own_mmsi]
     ot = np.round(np.asarray(own["t_s"]), 1)
-    for mmsi in mmsis:
+    for mmsi in colours:
         if rec.roles[mmsi] == "own":
             continue
         s = rec.truth[mmsi]
@@ -153,29 +166,35 @@ def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
             np.asarray(s["north_m"])[ti] - np.asarray(own["north_m"])[oi],
             np.asarray(s["east_m"])[ti] - np.asarray(own["east_m"])[oi],
         )
-        sep.plot(common, d, color=colours[mmsi], label=_label(scenario, mmsi))
+        ax.plot(common, d, color=colours[mmsi], label=_label(scenario, mmsi))
     for value, style, name in (
         (scenario.scoring.collision_m, "r-", "collision"),
         (scenario.scoring.near_miss_m, "r--", "near miss"),
         (scenario.colav.safe_distance_m, "g:", "safe distance"),
     ):
-        sep.axhline(value, color=style[0], ls=style[1:], lw=1, label=name)
-    sep.set_yscale("log")
-    sep.set_xlabel("t (s)")
-    sep.set_ylabel("separation (m)")
-    sep.legend(fontsize=6)
-    sep.grid(alpha=0.3)
+        ax.axhline(value, color=style[0], ls=style[1:], lw=1, label=name)
+    ax.set_yscale("log")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("separation (m)")
+    ax.legend(fontsize=6)
+    ax.grid(alpha=0.3)
 
-    course = fig.add_subplot(grid[2, 0:2])
-    speed = course.twinx()
-    course.plot(
-        own["t_s"], _unwrapped(own["cog_deg"]), color="tab:blue", lw=1, label="course over ground"
-    )
+
+def _courses(ax: Axes, rec: Record) -> None:
+    """Commanded against actual course and speed, both courses on one branch (the commanded
+    one unwrapped against the actual one, see :func:`unwrapped_against`)."""
+    own = rec.truth[rec.own_mmsi]
+    own_t = np.asarray(own["t_s"], dtype=float)
+    cog = unwrapped(own["cog_deg"])
+    speed = ax.twinx()
+    ax.set_label("course")
+    speed.set_label("speed")
+    ax.plot(own_t, cog, color="tab:blue", lw=1, label="course over ground")
     if rec.decisions:
         dt = [d["t_s"] for d in rec.decisions]
-        course.step(
+        ax.step(
             dt,
-            _unwrapped([d["heading_cmd_deg"] for d in rec.decisions]),
+            unwrapped_against(dt, [d["heading_cmd_deg"] for d in rec.decisions], own_t, cog),
             where="post",
             color="k",
             lw=1,
@@ -190,24 +209,63 @@ def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
             ls="--",
             label="commanded speed",
         )
-    speed.plot(own["t_s"], own["sog_m_s"], color="tab:orange", lw=1, label="speed over ground")
-    course.set_ylabel("course (deg)")
+    speed.plot(own_t, own["sog_m_s"], color="tab:orange", lw=1, label="speed over ground")
+    ax.set_ylabel("course (deg)")
     speed.set_ylabel("speed (m/s)")
-    course.set_xlabel("t (s)")
-    course.legend(fontsize=7, loc="upper left")
+    ax.set_xlabel("t (s)")
+    ax.legend(fontsize=7, loc="upper left")
     speed.legend(fontsize=7, loc="upper right")
-    course.grid(alpha=0.3)
-    course.set_title("own ship: commanded against actual", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.set_title("own ship: commanded against actual", fontsize=9)
 
-    for i, e in enumerate(encounters):
-        zoom = fig.add_subplot(grid[3 + i // 3, i % 3])
-        t0 = e["min_separation_t_s"]
-        window = (t0 - ZOOM_HALF_S, t0 + ZOOM_HALF_S)
-        _trajectories(zoom, scenario, rec, colours, window)
-        _frame_pair(zoom, rec, (rec.own_mmsi, e["target_mmsi"]), window)
-        zoom.set_title(
-            f"{_label(scenario, e['target_mmsi'])}: {e['verdict']}", fontsize=7, wrap=True
-        )
-    fig.tight_layout()
+
+def figure(scenario: Scenario, rec: Record, summary: dict) -> Figure:
+    """The report sheet. Rows: the trajectories beside the summary and the separations; the
+    commanded and actual course and speed across the page; a zoom on each encounter, as many
+    to a row as fill it."""
+    mmsis = sorted(rec.truth, key=lambda m: (rec.roles[m] != "own", m))
+    palette = ["tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown"]
+    colours = {m: palette[i % len(palette)] for i, m in enumerate(mmsis)}
+    encounters = [e for e in summary["encounters"] if e["first_risk_t_s"] is not None]
+    zoom_rows = math.ceil(len(encounters) / ZOOMS_PER_ROW)
+    heights = [TOP_HEIGHT_IN, COURSE_HEIGHT_IN] + [ZOOM_HEIGHT_IN] * zoom_rows
+    fig = plt.figure(figsize=(FIG_WIDTH_IN, sum(heights)), layout="constrained")
+    rows = fig.add_gridspec(len(heights), 1, height_ratios=heights)
+    top = rows[0].subgridspec(1, 2, width_ratios=[2.0, 1.0])
+    lines = summary_lines(scenario, summary)
+    text_in = min(TEXT_LINE_IN * (len(lines) + 1), TOP_HEIGHT_IN * 0.6)
+    right = top[0, 1].subgridspec(2, 1, height_ratios=[text_in, TOP_HEIGHT_IN - text_in])
+
+    ax = fig.add_subplot(top[0, 0])
+    _trajectories(ax, scenario, rec, colours)
+    ax.set_title(
+        f"{scenario.name}: trajectories (solid, dots every {TIME_MARK_S:.0f} s), AIS reports "
+        "(points), KF tracks (dashed)",
+        fontsize=9,
+    )
+    ax.legend(fontsize=7, loc="best")
+    text = fig.add_subplot(right[0])
+    text.axis("off")
+    text.text(0, 1, "\n".join(lines), va="top", fontsize=8, wrap=True)
+    _separations(fig.add_subplot(right[1]), scenario, rec, colours)
+    _courses(fig.add_subplot(rows[1]), rec)
+
+    for row in range(zoom_rows):
+        these = encounters[row * ZOOMS_PER_ROW : (row + 1) * ZOOMS_PER_ROW]
+        cells = rows[2 + row].subgridspec(1, len(these))
+        for i, e in enumerate(these):
+            zoom = fig.add_subplot(cells[0, i])
+            t0 = e["min_separation_t_s"]
+            window = (t0 - ZOOM_HALF_S, t0 + ZOOM_HALF_S)
+            _trajectories(zoom, scenario, rec, colours, window)
+            _frame_pair(zoom, rec, (rec.own_mmsi, e["target_mmsi"]), window)
+            zoom.set_title(
+                f"{_label(scenario, e['target_mmsi'])}: {e['verdict']}", fontsize=7, wrap=True
+            )
+    return fig
+
+
+def draw(scenario: Scenario, rec: Record, summary: dict, path: Path) -> None:
+    fig = figure(scenario, rec, summary)
     fig.savefig(path, dpi=110)
     plt.close(fig)
