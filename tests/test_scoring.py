@@ -59,25 +59,17 @@ def westbound(t: float):
     return 1250.0, 1000.0 - 4.0 * t, 270.0, 4.0
 
 
-def test_pass_astern_is_compliant_give_way(tmp_path):
+def test_the_summary_carries_the_judges_verdict_per_target(tmp_path):
     own = track(lambda t: 40.0 if 20 <= t < 300 else 0.0)
     rec = write_truth(tmp_path, own, westbound)
     summary = scoring.score(parse(SCENARIO), rec)
     (e,) = summary["encounters"]
-    assert e["situation"] == "crossing-give-way"
-    assert e["turn_deg"] == 40.0
-    assert e["compliant"] and "compliant" in e["verdict"]
+    assert e["situation"] == "crossing-give-way" and e["rule"] == "15"
+    assert e["compliant"] and e["verdict"].endswith("compliant")
     assert summary["collisions"] == 0 and summary["colregs_compliant"] == {"count": 1, "total": 1}
-    assert e["action_before_cpa_s"] > 180.0
-
-
-def test_port_turn_in_a_head_on_is_not_compliant(tmp_path):
-    own = track(lambda t: -35.0 if 30 <= t < 200 else 0.0)
-    rec = write_truth(tmp_path, own, lambda t: (2500.0 - 5.0 * t, 20.0, 180.0, 5.0))
-    (e,) = scoring.score(parse(SCENARIO), rec)["encounters"]
-    assert e["situation"] == "head-on"
-    assert e["turn_deg"] == -35.0
-    assert not e["compliant"] and "port" in e["verdict"]
+    assert summary["violations"] == 0 and summary["departures"] == 0
+    (episode,) = e["episodes"]
+    assert {c["name"] for c in episode["checks"]} >= {"early", "substantial", "safe distance"}
 
 
 def test_collision_is_counted(tmp_path):
@@ -91,12 +83,15 @@ def test_collision_is_counted(tmp_path):
     assert not e["compliant"]
 
 
-def test_stand_on_that_alters_early_is_not_compliant(tmp_path):
+def test_a_stand_on_that_alters_early_fails_rule_17a(tmp_path):
     own = track(lambda t: 60.0 if t >= 10 else 0.0)
     rec = write_truth(tmp_path, own, lambda t: (1250.0, -1000.0 + 4.0 * t, 90.0, 4.0))
-    (e,) = scoring.score(parse(SCENARIO), rec)["encounters"]
+    summary = scoring.score(parse(SCENARIO), rec)
+    (e,) = summary["encounters"]
     assert e["situation"] == "crossing-stand-on"
-    assert not e["compliant"] and "before rule 17 allowed" in e["verdict"]
+    assert not e["compliant"]
+    assert {(v["rule"], v["name"]) for v in e["violations"]} == {("17(a)(i)", "keep course")}
+    assert summary["violations_by_rule"] == {"17(a)(i)": 1}
 
 
 def test_path_scores(tmp_path):
@@ -120,6 +115,6 @@ def test_a_start_up_speed_dip_is_not_the_action(tmp_path):
 
     rec = write_truth(tmp_path, own, westbound)
     (e,) = scoring.score(parse(SCENARIO), rec)["encounters"]
-    assert e["turn_deg"] == 40.0
-    assert e["action_t_s"] == 20.0  # the turn, not the dip at 1 s
-    assert e["compliant"]
+    (early,) = [c for c in e["episodes"][0]["checks"] if c["name"] == "early"]
+    assert early["t_s"] == 20.0  # the turn, not the dip at 1 s
+    assert e["compliant"], e["verdict"]

@@ -38,18 +38,32 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     return parser.parse_args(argv)
 
 
-def _print_summary(folder: Path, summary: dict) -> None:
+def summary_lines(folder: Path, summary: dict) -> list[str]:
+    """The run's scores as the last lines of ``usv-sitl run``: separations, then the judge's
+    verdict on each encounter, each violation and departure on a line of its own."""
     c = summary["colregs_compliant"]
+    by_rule = ", ".join(f"rule {r}: {n}" for r, n in summary["violations_by_rule"].items())
     lines = [
         f"run folder: {folder}",
         f"collisions {summary['collisions']}, near misses {summary['near_misses']}, "
-        f"min separation {summary['min_separation_m']} m, "
-        f"COLREGs compliant {c['count']}/{c['total']}",
+        f"min separation {summary['min_separation_m']} m",
+        f"COLREGs judge: {c['count']}/{c['total']} encounters compliant, "
+        f"{summary['violations']} violations{f' ({by_rule})' if by_rule else ''}, "
+        f"{summary['departures']} departures under rule 2(b)",
     ]
-    lines += [
-        f"  {e['target_mmsi']}: min {e['min_separation_m']} m: {e['verdict']}"
-        for e in summary["encounters"]
-    ]
+    for e in summary["encounters"]:
+        status = "compliant" if e["compliant"] else "NOT COMPLIANT"
+        lines.append(
+            f"  {e['target_mmsi']}: {e['situation']} (rule {e['rule']}), "
+            f"min {e['min_separation_m']} m: {status}"
+        )
+        for v in e["violations"]:
+            lines.append(
+                f"    violation, rule {v['rule']} {v['name']} at t={v['t_s']:.0f} s: "
+                f"{v['reason']} (margin {v['margin']:+.0f} {v['unit']})"
+            )
+        for d in e["departures"]:
+            lines.append(f"    departure (rule 2(b), {d['kind']}): {d['reason']}; {d['evidence']}")
     p, t = summary["path"], summary["tracking"]
     lines.append(
         f"path: max XTE {p['max_cross_track_m']} m, extra {p['extra_distance_m']} m, "
@@ -60,7 +74,11 @@ def _print_summary(folder: Path, summary: dict) -> None:
         f"last-report hold {t['last_report_hold_waiting_rms_m']} m"
     )
     lines.append(f"picture: {folder / 'report.png'}")
-    sys.stdout.write("\n".join(lines) + "\n")
+    return lines
+
+
+def _print_summary(folder: Path, summary: dict) -> None:
+    sys.stdout.write("\n".join(summary_lines(folder, summary)) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:

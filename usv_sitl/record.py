@@ -26,9 +26,15 @@ TRUTH_FIELDS = [
     "heading_deg",
     "cog_deg",
     "sog_m_s",
+    "nav_status",
+    "length_m",
+    "beam_m",
 ]
 TRACK_FIELDS = ["t_s", "mmsi", "north_m", "east_m", "cog_deg", "sog_m_s", "pos_sigma_m"]
 TRUTH_PERIOD_S = 1.0
+#: Truth columns a record written before they existed lacks, and what they mean when absent
+#: (under way using engine; a size unknown, which the judge replaces by its floor).
+TRUTH_OPTIONAL = {"nav_status": 0.0, "length_m": 0.0, "beam_m": 0.0}
 
 
 class RecordWriter:
@@ -71,6 +77,9 @@ class RecordWriter:
                 f"{t.heading_deg:.2f}",
                 f"{t.cog_deg:.2f}",
                 f"{t.sog_m_s:.3f}",
+                t.nav_status,
+                f"{t.length_m:.1f}",
+                f"{t.beam_m:.1f}",
             ]
         )
 
@@ -127,7 +136,8 @@ def _columns(
             mmsi = int(row["mmsi"])
             s = series.setdefault(mmsi, {k: [] for k in numeric})
             for k in numeric:
-                s[k].append(float(row[k]))
+                value = row.get(k)
+                s[k].append(float(value) if value not in (None, "") else TRUTH_OPTIONAL[k])
             if "role" in row:
                 roles[mmsi] = row["role"]
     return series, roles

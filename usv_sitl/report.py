@@ -89,6 +89,36 @@ def _trajectories(
     ax.grid(alpha=0.3)
 
 
+def _verdict_marks(
+    ax: Axes, rec: Record, summary: dict, window: tuple[float, float] | None = None
+) -> None:
+    """The judge's findings where the own ship was when each was decided: a red cross and the
+    rule for a violation, an orange triangle for a departure under rule 2(b)."""
+    own = rec.truth[rec.own_mmsi]
+    t = np.asarray(own["t_s"])
+    if len(t) == 0:
+        return
+    for e in summary["encounters"]:
+        for items, marker, colour in (
+            (e.get("violations", []), "x", "red"),
+            (e.get("departures", []), "^", "darkorange"),
+        ):
+            for v in items:
+                if window is not None and not window[0] <= v["t_s"] <= window[1]:
+                    continue
+                i = min(int(np.searchsorted(t, v["t_s"])), len(t) - 1)
+                n, east = own["north_m"][i], own["east_m"][i]
+                ax.plot(east, n, marker, color=colour, ms=9, mew=2)
+                ax.annotate(
+                    f"{v['rule']} {v['name']}",
+                    (east, n),
+                    fontsize=6,
+                    color=colour,
+                    xytext=(5, -8),
+                    textcoords="offset points",
+                )
+
+
 def unwrapped(degrees: Sequence[float] | np.ndarray) -> np.ndarray:
     """Courses without the jumps at north (so a turn through 360 reads as a turn), moved by
     whole turns so that their median lies in [0, 360)."""
@@ -142,14 +172,23 @@ def summary_lines(scenario: Scenario, summary: dict) -> list[str]:
     lines = [
         f"collisions: {summary['collisions']}   near misses: {summary['near_misses']}",
         f"min separation: {summary['min_separation_m']} m",
-        f"COLREGs compliant: {c['count']} of {c['total']}",
+        f"COLREGs judge: {c['count']} of {c['total']} encounters compliant, "
+        f"{summary['violations']} violations, {summary['departures']} departures",
         f"path: max XTE {summary['path']['max_cross_track_m']} m, "
         f"extra {summary['path']['extra_distance_m']} m",
         f"tracks RMS in waiting periods: {summary['tracking']['track_waiting_rms_m']} m "
         f"(last-report hold {summary['tracking']['last_report_hold_waiting_rms_m']} m)",
     ]
     for e in summary["encounters"]:
-        lines.append(f"{_label(scenario, e['target_mmsi'])}: {e['verdict']}")
+        status = "compliant" if e["compliant"] else "NOT COMPLIANT"
+        lines.append(
+            f"{_label(scenario, e['target_mmsi'])}: {e['situation']} (rule {e['rule']}), "
+            f"min {e['min_separation_m']:.0f} m: {status}"
+        )
+        for v in e.get("violations", []):
+            lines.append(f"   x rule {v['rule']} {v['name']} t={v['t_s']:.0f} s: {v['reason']}")
+        for d in e.get("departures", []):
+            lines.append(f"   ^ 2(b) {d['kind']}: rule {d['rule']} {d['name']} t={d['t_s']:.0f} s")
     return lines
 
 
@@ -238,9 +277,10 @@ def figure(scenario: Scenario, rec: Record, summary: dict) -> Figure:
 
     ax = fig.add_subplot(top[0, 0])
     _trajectories(ax, scenario, rec, colours)
+    _verdict_marks(ax, rec, summary)
     ax.set_title(
         f"{scenario.name}: trajectories (solid, dots every {TIME_MARK_S:.0f} s), AIS reports "
-        "(points), KF tracks (dashed)",
+        "(points), KF tracks (dashed); judge: x violation, ^ departure",
         fontsize=9,
     )
     ax.legend(fontsize=7, loc="best")
@@ -258,9 +298,13 @@ def figure(scenario: Scenario, rec: Record, summary: dict) -> Figure:
             t0 = e["min_separation_t_s"]
             window = (t0 - ZOOM_HALF_S, t0 + ZOOM_HALF_S)
             _trajectories(zoom, scenario, rec, colours, window)
+            _verdict_marks(zoom, rec, summary, window)
             _frame_pair(zoom, rec, (rec.own_mmsi, e["target_mmsi"]), window)
+            status = "compliant" if e["compliant"] else f"{len(e['violations'])} violations"
             zoom.set_title(
-                f"{_label(scenario, e['target_mmsi'])}: {e['verdict']}", fontsize=7, wrap=True
+                f"{_label(scenario, e['target_mmsi'])}: {e['situation']} (rule {e['rule']}), "
+                f"min {e['min_separation_m']:.0f} m: {status}",
+                fontsize=8,
             )
     return fig
 

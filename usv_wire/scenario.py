@@ -1,7 +1,8 @@
 """The scenario file (TOML): schema, defaults and strict validation.
 
 Every process reads the same file: the plant its vessels and ``[environment]``, the gateway
-``[ais]``, the autopilot the own ship's path and ``[colav]``, the launcher ``[scoring]``. Unknown
+``[ais]``, the autopilot the own ship's path and ``[colav]``, the launcher ``[scoring]`` and the judge
+``[judge]``. Unknown
 keys and impossible values are refused with :class:`ScenarioError`, whose message names the key.
 """
 
@@ -134,6 +135,69 @@ class Colav(_Table, frozen=True):
     filter: Literal["imm", "cv-paper"] = "imm"
 
 
+class Judge(_Table, frozen=True):
+    """Thresholds of the independent COLREGs judge (``usv_sitl.judge``), apart from ``[colav]``
+    on purpose: the examiner's standard must not move when the autopilot is tuned.
+
+    Defaults are for the scale of the scenarios here (an 8 m USV at 5 m/s among 80 m coasters
+    at 2-8.5 m/s, AIS in open water), each with where it comes from:
+
+    * risk of collision (rule 7): the straight-line passing distance, taken at the CPA or at the
+      horizon if that comes first, below ``risk_dcpa_m`` = 500 m (close quarters for a small
+      craft and a coaster: about 6 coaster lengths), the CPA within ``risk_tcpa_s`` = 12 min (a
+      radar watch's plotting horizon) and the range below ``risk_range_m`` = 12 km;
+    * head-on (rule 14): each sees the other within ``head_on_sector_deg`` = 15 deg of her head
+      (the paper's Table II cone; wider than the 6 deg of sidelight overlap because rule 14(c)
+      says that in doubt the situation is head-on); the 22.5 deg abaft the beam of rules 13 and
+      15 is the rules' own number, not a setting;
+    * a vessel slower than ``stationary_kn`` = 0.5 kn, or at anchor, moored or aground, is an
+      obstacle, passed at the safe distance (rule 2, good seamanship);
+    * safe distance (rules 8(d), 16 "keep well clear"): ``safe_distance_m`` = 300 m or
+      ``safe_distance_lengths`` = 3 of the other ship's lengths, whichever is larger (twice the
+      150 m near miss of ``[scoring]``);
+    * early (rule 16): the give-way action begins before the range falls below
+      ``early_range_m`` = 1000 m and before the TCPA falls below ``early_tcpa_s`` = 4 min, or
+      within ``reaction_s`` = 60 s of the risk arising when it arises later than that;
+    * substantial (rules 8(b), 16): at least ``substantial_course_deg`` = 30 deg of course or a
+      speed of at most ``substantial_speed_fraction`` = 0.5 of the speed at first risk (Cockcroft
+      and Lameijer, *A Guide to the Collision Avoidance Rules*, on rule 8(b));
+    * readily apparent, not a succession of small alterations (rule 8(b)): the alteration
+      reaches its substantial size within ``apparent_within_s`` = 60 s of beginning (twice what a
+      coaster turning at 1 deg/s needs for 30 deg);
+    * "no alteration to port" (rules 14, 15, 17(c)) allows ``port_tolerance_deg`` = 5 deg of
+      yaw and steering noise; "held until past and clear" (rules 8(d), 13(d)) allows the
+      alteration to come back ``hold_tolerance_deg`` = 10 deg from its largest before the other
+      ship is past, opening and beyond the safe distance;
+    * stand-on (rule 17(a)(i)) keeps course within ``keep_course_deg`` = 5 deg and speed within
+      ``keep_speed_fraction`` = 10 %; she may act (17(a)(ii)) once the give-way vessel's early
+      deadline plus ``apparent_within_s`` has passed with the risk still there; she must act
+      (17(b)) when the passing distance is below ``extremis_dcpa_m`` = 150 m within
+      ``extremis_tcpa_s`` = 90 s (what a coaster needs to avoid alone: turning 1 deg/s she is
+      about 45 deg off her course after 60 s), within ``extremis_reaction_s`` = 10 s.
+    """
+
+    risk_dcpa_m: Positive = 500.0
+    risk_tcpa_s: Positive = 720.0
+    risk_range_m: Positive = 12000.0
+    head_on_sector_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=45.0)] = 15.0
+    stationary_kn: NonNeg = 0.5
+    safe_distance_m: Positive = 300.0
+    safe_distance_lengths: NonNeg = 3.0
+    early_range_m: NonNeg = 1000.0
+    early_tcpa_s: NonNeg = 240.0
+    reaction_s: NonNeg = 60.0
+    substantial_course_deg: Annotated[float, msgspec.Meta(gt=0.0, le=180.0)] = 30.0
+    substantial_speed_fraction: Annotated[float, msgspec.Meta(gt=0.0, lt=1.0)] = 0.5
+    apparent_within_s: Positive = 60.0
+    port_tolerance_deg: NonNeg = 5.0
+    hold_tolerance_deg: NonNeg = 10.0
+    keep_course_deg: NonNeg = 5.0
+    keep_speed_fraction: Annotated[float, msgspec.Meta(ge=0.0, lt=1.0)] = 0.1
+    extremis_dcpa_m: Positive = 150.0
+    extremis_tcpa_s: Positive = 90.0
+    extremis_reaction_s: NonNeg = 10.0
+
+
 class Scoring(_Table, frozen=True):
     """Separation thresholds between hull centres for an 8 m USV among 80 m ships."""
 
@@ -154,6 +218,7 @@ class Scenario(_Table, frozen=True):
     ais: Ais = Ais()
     colav: Colav = Colav()
     scoring: Scoring = Scoring()
+    judge: Judge = Judge()
 
     @property
     def own_ships(self) -> list[OwnShip]:

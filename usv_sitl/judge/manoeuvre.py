@@ -1,0 +1,110 @@
+"""What the subject did in an episode, measured from her settled course and speed before it:
+the alteration of heading at every sample (positive to starboard), when a course or a speed
+action began, how large it became and how quickly."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from usv_sitl.judge.geometry import wrap180
+from usv_sitl.judge.signals import Pair
+from usv_sitl.judge.situation import Episode
+from usv_sitl.judge.temporal import first, last, sustained
+from usv_wire.scenario import Judge
+
+ACTION_DEG = 5.0  # a heading change beyond this is an action (steering and yaw noise are below)
+ACTION_SPEED_FRACTION = 0.2  # a speed loss beyond this, held 10 s, is an action
+SPEED_HELD_S = 10
+SETTLED_S = 20  # a course is settled when it has stayed within SETTLED_DEG this long
+SETTLED_DEG = 3.0
+LOOK_BACK_S = 300
+
+
+@dataclass(frozen=True)
+class Manoeuvre:
+    """The subject's action over samples ``[ref, end]`` of one episode.
+
+    ``ref`` is the last sample, at or before first risk, at which her course was settled: an
+    alteration she began a little before the judge's risk arose is measured from the course she
+    was steering before it, not from halfway through the turn."""
+
+    ref: int
+    end: int
+    heading_ref_deg: float
+    speed_ref_m_s: float
+    alteration_deg: np.ndarray  # over the whole pair, against heading_ref_deg
+    course_start: int | None
+    speed_start: int | None
+    held_speed_m_s: np.ndarray  # at each sample, the speed held for the next 10 s
+    slow: np.ndarray  # held speed at or below the substantial fraction of the settled speed
+
+    @property
+    def start(self) -> int | None:
+        starts = [s for s in (self.course_start, self.speed_start) if s is not None]
+        return min(starts) if starts else None
+
+    def largest(self, side: float) -> tuple[float, int]:
+        """The largest alteration to ``side`` (+1 starboard, -1 port) in the episode, and when."""
+        span = side * self.alteration_deg[self.ref : self.end + 1]
+        k = int(np.argmax(span))
+        return float(span[k]), self.ref + k
+
+    def reached(self, side: float, degrees: float) -> int | None:
+        return first(side * self.alteration_deg >= degrees, self.ref, self.end + 1)
+
+    def onset(self, side: float, degrees: float) -> tuple[int, int] | None:
+        """(began, reached): when the alteration that first reached ``degrees`` to ``side``
+        began (its last sample within ``ACTION_DEG`` of the settled course) and reached it."""
+        reached = self.reached(side, degrees)
+        if reached is None:
+            return None
+        began = last(side * self.alteration_deg <= ACTION_DEG, self.ref, reached + 1)
+        return (began if began is not None else self.ref), reached
+
+    def slowed_to(self) -> tuple[float, int | None]:
+        """The lowest speed held for 10 s in the episode, as a fraction of the settled speed,
+        and the first sample of a substantial reduction (None if there was none)."""
+        lowest = float(np.min(self.held_speed_m_s[self.ref : self.end + 1]))
+        return lowest / max(self.speed_ref_m_s, 0.1), first(self.slow, self.ref, self.end + 1)
+
+
+def _settled(heading: np.ndarray, i: int) -> bool:
+    if i < SETTLED_S:
+        return i == 0
+    window = wrap180(heading[i - SETTLED_S : i + 1] - heading[i])
+    return bool(np.max(np.abs(window)) <= SETTLED_DEG)
+
+
+def settled_reference(heading: np.ndarray, start: int) -> int:
+    for i in range(start, max(start - LOOK_BACK_S, -1), -1):
+        if _settled(heading, i):
+            return i
+    return start
+
+
+def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> Manoeuvre:
+    """``settle``: measure from the settled course before first risk (give-way vessels); a
+    stand-on vessel is measured from her course at first risk itself."""
+    s = pair.subject
+    ref = settled_reference(s.heading_deg, episode.start) if settle else episode.start
+    heading_ref = float(s.heading_deg[ref])
+    speed_ref = float(s.sog_m_s[ref])
+    alteration = wrap180(s.heading_deg - heading_ref)
+    course_start = first(np.abs(alteration) > ACTION_DEG, ref, episode.end + 1)
+    lost = sustained(s.sog_m_s < (1.0 - ACTION_SPEED_FRACTION) * speed_ref, SPEED_HELD_S)
+    speed_start = first(lost, ref, episode.end + 1)
+    held = rolling_max(s.sog_m_s, SPEED_HELD_S)
+    slow = held <= judge.substantial_speed_fraction * speed_ref
+    return Manoeuvre(
+        ref, episode.end, heading_ref, speed_ref, alteration, course_start, speed_start, held, slow
+    )
+
+
+def rolling_max(x: np.ndarray, n: int) -> np.ndarray:
+    """At ``i``: the largest value over ``[i, i + n)`` (the speed held for ``n`` samples)."""
+    out = x.copy()
+    for k in range(1, n):
+        out[:-k] = np.maximum(out[:-k], x[k:])
+    return out

@@ -1,0 +1,162 @@
+"""The truth of a run as the judge reads it: one series per vessel and, for a pair, the relative
+geometry at every common sample (range, CPA, both relative bearings, each ship's place in the
+other's frame). Headings give the sectors of the rules (they are defined from the ship's head);
+courses and speeds over ground give the motion."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from usv_sitl.judge.geometry import bearing_deg, closest_approach, to_body, velocity, wrap360
+from usv_sitl.record import Record
+
+#: AIS navigational status codes (ITU-R M.1371 table 45) the rules treat apart.
+AT_ANCHOR, NOT_UNDER_COMMAND, RESTRICTED, CONSTRAINED_BY_DRAUGHT = 1, 2, 3, 4
+MOORED, AGROUND, FISHING, SAILING = 5, 6, 7, 8
+STATUS_NAMES = {
+    0: "under way using engine",
+    AT_ANCHOR: "at anchor",
+    NOT_UNDER_COMMAND: "not under command",
+    RESTRICTED: "restricted in her ability to manoeuvre",
+    CONSTRAINED_BY_DRAUGHT: "constrained by her draught",
+    MOORED: "moored",
+    AGROUND: "aground",
+    FISHING: "engaged in fishing",
+    SAILING: "under way sailing",
+}
+
+
+@dataclass(frozen=True)
+class Track:
+    """One vessel's truth series."""
+
+    mmsi: int
+    role: str
+    t_s: np.ndarray
+    north_m: np.ndarray
+    east_m: np.ndarray
+    heading_deg: np.ndarray
+    cog_deg: np.ndarray
+    sog_m_s: np.ndarray
+    nav_status: np.ndarray
+    length_m: np.ndarray
+
+    @classmethod
+    def from_record(cls, rec: Record, mmsi: int) -> Track:
+        s = rec.truth[mmsi]
+        n = len(s["t_s"])
+
+        def col(name: str, default: float = 0.0) -> np.ndarray:
+            return np.asarray(s.get(name, [default] * n), dtype=float)
+
+        return cls(
+            mmsi=mmsi,
+            role=rec.roles[mmsi],
+            t_s=np.round(col("t_s"), 1),
+            north_m=col("north_m"),
+            east_m=col("east_m"),
+            heading_deg=col("heading_deg"),
+            cog_deg=col("cog_deg"),
+            sog_m_s=col("sog_m_s"),
+            nav_status=col("nav_status").astype(int),
+            length_m=col("length_m"),
+        )
+
+    def at(self, index: np.ndarray) -> Track:
+        return Track(
+            self.mmsi,
+            self.role,
+            self.t_s[index],
+            self.north_m[index],
+            self.east_m[index],
+            self.heading_deg[index],
+            self.cog_deg[index],
+            self.sog_m_s[index],
+            self.nav_status[index],
+            self.length_m[index],
+        )
+
+
+@dataclass(frozen=True)
+class Pair:
+    """``subject`` (whose conduct is judged) and ``other``, sampled at the same times."""
+
+    subject: Track
+    other: Track
+
+    @classmethod
+    def of(cls, subject: Track, other: Track) -> Pair:
+        times = np.intersect1d(subject.t_s, other.t_s)
+        si = np.searchsorted(subject.t_s, times)
+        oi = np.searchsorted(other.t_s, times)
+        return cls(subject.at(si), other.at(oi))
+
+    @property
+    def t_s(self) -> np.ndarray:
+        return self.subject.t_s
+
+    def __len__(self) -> int:
+        return len(self.subject.t_s)
+
+    @cached_property
+    def offset(self) -> tuple[np.ndarray, np.ndarray]:
+        """Where the other is from the subject (north, east)."""
+        return (
+            self.other.north_m - self.subject.north_m,
+            self.other.east_m - self.subject.east_m,
+        )
+
+    @cached_property
+    def relative_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        vn_s, ve_s = velocity(self.subject.cog_deg, self.subject.sog_m_s)
+        vn_o, ve_o = velocity(self.other.cog_deg, self.other.sog_m_s)
+        return vn_o - vn_s, ve_o - ve_s
+
+    @cached_property
+    def range_m(self) -> np.ndarray:
+        return np.hypot(*self.offset)
+
+    @cached_property
+    def cpa(self) -> tuple[np.ndarray, np.ndarray]:
+        """(TCPA s, DCPA m) of straight-line motion from each sample on."""
+        return closest_approach(*self.offset, *self.relative_velocity)
+
+    @property
+    def tcpa_s(self) -> np.ndarray:
+        return self.cpa[0]
+
+    @property
+    def dcpa_m(self) -> np.ndarray:
+        return self.cpa[1]
+
+    @cached_property
+    def bearing_of_other_deg(self) -> np.ndarray:
+        """Relative bearing of the other from the subject's head, [0, 360)."""
+        return wrap360(bearing_deg(*self.offset) - self.subject.heading_deg)
+
+    @cached_property
+    def bearing_of_subject_deg(self) -> np.ndarray:
+        """Relative bearing of the subject from the other's head, [0, 360)."""
+        dn, de = self.offset
+        return wrap360(bearing_deg(-dn, -de) - self.other.heading_deg)
+
+    @cached_property
+    def subject_in_other_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """The subject ahead (+) of the other and to her starboard (+)."""
+        dn, de = self.offset
+        return to_body(-dn, -de, self.other.heading_deg)
+
+    @cached_property
+    def other_in_subject_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """The other ahead (+) of the subject and to her starboard (+)."""
+        return to_body(*self.offset, self.subject.heading_deg)
+
+    def mirrored(self) -> Pair:
+        return Pair(self.other, self.subject)
+
+
+def tracks(rec: Record) -> dict[int, Track]:
+    return {mmsi: Track.from_record(rec, mmsi) for mmsi in rec.truth}

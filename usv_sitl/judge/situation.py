@@ -1,0 +1,188 @@
+"""Risk of collision, the situation it puts the subject in, and the episode it lasts: from the
+first sample of risk to the moment the other ship is past and clear. All from the truth and the
+judge's own thresholds (``[judge]``), never from what the autopilot believed.
+
+Situation at first risk, from the subject's point of view (the rules' order of precedence):
+
+1. the subject is at anchor, moored, aground, not under command, restricted, constrained by her
+   draught, fishing or sailing: she has no duty towards a power-driven vessel here (rule 18
+   gives the duty to the other), so nothing of hers is judged;
+2. the other is stationary (slower than ``stationary_kn``, or at anchor, moored or aground):
+   an obstacle, to be passed at the safe distance;
+3. the subject comes up with the other from more than 22.5 deg abaft her beam and is closing:
+   overtaking, rule 13, which rule 18 itself yields to;
+4. the other is not under command, restricted, constrained by her draught, fishing or sailing:
+   the subject keeps out of her way (rule 18);
+5. the other comes up from more than 22.5 deg abaft the subject's beam: the subject is being
+   overtaken and stands on (rules 13, 17);
+6. each sees the other within ``head_on_sector_deg`` of her head: head-on, rule 14;
+7. the other is on the subject's starboard side: crossing, the subject gives way (rule 15);
+   on her port side: she stands on (rule 17).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from usv_sitl.judge import signals as sig
+from usv_sitl.judge.geometry import distance_after
+from usv_sitl.judge.signals import Pair
+from usv_sitl.judge.temporal import first, sustained
+from usv_wire.scenario import Judge
+
+KN = 1852.0 / 3600.0
+ABAFT_BEAM_DEG = 112.5  # rules 13(b) and 21: 22.5 deg abaft the beam
+RISK_PERSIST_S = 5  # samples of risk before it counts (a flicker of geometry is not a risk)
+CLEAR_PERSIST_S = 5
+
+PRIVILEGED = {
+    sig.AT_ANCHOR,
+    sig.NOT_UNDER_COMMAND,
+    sig.RESTRICTED,
+    sig.CONSTRAINED_BY_DRAUGHT,
+    sig.MOORED,
+    sig.AGROUND,
+    sig.FISHING,
+    sig.SAILING,
+}
+STATIONARY_STATUS = {sig.AT_ANCHOR, sig.MOORED, sig.AGROUND}
+KEEP_OUT_OF_THE_WAY = {
+    sig.NOT_UNDER_COMMAND,
+    sig.RESTRICTED,
+    sig.CONSTRAINED_BY_DRAUGHT,
+    sig.FISHING,
+    sig.SAILING,
+}
+
+
+class Role(enum.Enum):
+    GIVE_WAY = "give-way"
+    STAND_ON = "stand-on"
+    KEEP_CLEAR = "keep clear"  # of an obstacle
+    NONE = "none"
+
+
+class Situation(enum.Enum):
+    HEAD_ON = ("head-on", "14", Role.GIVE_WAY)
+    CROSSING_GIVE_WAY = ("crossing-give-way", "15", Role.GIVE_WAY)
+    CROSSING_STAND_ON = ("crossing-stand-on", "17", Role.STAND_ON)
+    OVERTAKING = ("overtaking", "13", Role.GIVE_WAY)
+    OVERTAKEN = ("being-overtaken", "17", Role.STAND_ON)
+    KEEP_OUT_OF_THE_WAY = ("keep-out-of-the-way", "18", Role.GIVE_WAY)
+    OBSTACLE = ("obstacle", "8", Role.KEEP_CLEAR)
+    NO_DUTY = ("no-duty", "18", Role.NONE)
+
+    def __init__(self, label: str, rule: str, role: Role) -> None:
+        self.label = label
+        self.rule = rule
+        self.role = role
+
+
+def _abaft(bearing_deg: np.ndarray | float) -> np.ndarray:
+    b = np.asarray(bearing_deg)
+    return (b > ABAFT_BEAM_DEG) & (b < 360.0 - ABAFT_BEAM_DEG)
+
+
+def _ahead(bearing_deg: float, sector_deg: float) -> bool:
+    return bearing_deg <= sector_deg or bearing_deg >= 360.0 - sector_deg
+
+
+def _forward_of_beam(bearing_deg: np.ndarray) -> np.ndarray:
+    return (bearing_deg < 90.0) | (bearing_deg > 270.0)
+
+
+def risk(pair: Pair, judge: Judge) -> np.ndarray:
+    """Rule 7 at each sample: closing, and the straight-line passing distance (at the CPA, or
+    at the horizon if the CPA lies beyond it: slow closing is risk too once it gets near)
+    below ``risk_dcpa_m``, within ``risk_range_m``."""
+    tcpa = pair.tcpa_s
+    tau = np.clip(tcpa, 0.0, judge.risk_tcpa_s)
+    passing = distance_after(*pair.offset, *pair.relative_velocity, tau)
+    return (tcpa > 0.0) & (passing < judge.risk_dcpa_m) & (pair.range_m < judge.risk_range_m)
+
+
+def classify(pair: Pair, i: int, judge: Judge) -> Situation:
+    subject, other = pair.subject, pair.other
+    if int(subject.nav_status[i]) in PRIVILEGED:
+        return Situation.NO_DUTY
+    status = int(other.nav_status[i])
+    if status in STATIONARY_STATUS or other.sog_m_s[i] < judge.stationary_kn * KN:
+        return Situation.OBSTACLE
+    beta_other = float(pair.bearing_of_other_deg[i])
+    beta_subject = float(pair.bearing_of_subject_deg[i])
+    if _abaft(beta_subject) and subject.sog_m_s[i] > other.sog_m_s[i]:
+        return Situation.OVERTAKING
+    if status in KEEP_OUT_OF_THE_WAY:
+        return Situation.KEEP_OUT_OF_THE_WAY
+    if _abaft(beta_other) and other.sog_m_s[i] > subject.sog_m_s[i]:
+        return Situation.OVERTAKEN
+    sector = judge.head_on_sector_deg
+    if _ahead(beta_other, sector) and _ahead(beta_subject, sector):
+        return Situation.HEAD_ON
+    if 0.0 < beta_other < 180.0:
+        return Situation.CROSSING_GIVE_WAY
+    if beta_other > 180.0:
+        return Situation.CROSSING_STAND_ON
+    # dead ahead or astern and not head-on: the other's view decides who has whom to starboard
+    return Situation.CROSSING_GIVE_WAY if beta_subject >= 180.0 else Situation.CROSSING_STAND_ON
+
+
+def safe_distance_m(pair: Pair, i: int, judge: Judge) -> float:
+    return max(judge.safe_distance_m, judge.safe_distance_lengths * float(pair.other.length_m[i]))
+
+
+@dataclass(frozen=True, slots=True)
+class Episode:
+    """One stretch of risk with one ship: samples ``start`` (first risk) to ``end`` (past and
+    clear, or the end of the record), ``cpa`` the closest sample in it."""
+
+    situation: Situation
+    start: int
+    end: int
+    cpa: int
+    cleared: bool
+    safe_m: float
+    other_status: int
+
+
+def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarray:
+    """Past (the range opening, and one ship abaft the other's beam; for an overtaking, the
+    overtaker forward of the other's beam) and clear (beyond the safe distance)."""
+    opening = (pair.tcpa_s <= 0.0) & (pair.range_m >= safe_m)
+    if situation is Situation.OVERTAKING:
+        past = _forward_of_beam(pair.bearing_of_subject_deg)
+    elif situation is Situation.OVERTAKEN:
+        past = _forward_of_beam(pair.bearing_of_other_deg)
+    elif situation is Situation.OBSTACLE:
+        past = ~_forward_of_beam(pair.bearing_of_other_deg)
+    else:
+        past = ~_forward_of_beam(pair.bearing_of_other_deg) | ~_forward_of_beam(
+            pair.bearing_of_subject_deg
+        )
+    return sustained(opening & past, CLEAR_PERSIST_S)
+
+
+def episodes(pair: Pair, judge: Judge) -> list[Episode]:
+    """Every episode of risk between the pair, in order."""
+    n = len(pair)
+    persistent = sustained(risk(pair, judge), RISK_PERSIST_S)
+    out: list[Episode] = []
+    i = 0
+    while i < n:
+        start = first(persistent, i)
+        if start is None:
+            break
+        situation = classify(pair, start, judge)
+        safe_m = safe_distance_m(pair, start, judge)
+        end = first(past_and_clear(pair, situation, safe_m), start + 1)
+        cleared = end is not None
+        end = end if end is not None else n - 1
+        cpa = start + int(np.argmin(pair.range_m[start : end + 1]))
+        out.append(
+            Episode(situation, start, end, cpa, cleared, safe_m, int(pair.other.nav_status[start]))
+        )
+        i = end + 1
+    return out
