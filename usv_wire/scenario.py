@@ -1,9 +1,9 @@
 """The scenario file (TOML): schema, defaults and strict validation.
 
 Every process reads the same file: the plant its vessels and ``[environment]``, the gateway
-``[ais]``, the autopilot the own ship's path and ``[colav]``, the launcher ``[scoring]`` and the judge
-``[judge]``. Unknown
-keys and impossible values are refused with :class:`ScenarioError`, whose message names the key.
+``[ais]``, the autopilot the own ship's path and ``[colav]``, the launcher ``[scoring]`` and the
+judge ``[judge]``. Unknown keys and impossible values are refused with :class:`ScenarioError`,
+whose message names the key.
 """
 
 from __future__ import annotations
