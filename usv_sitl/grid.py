@@ -28,10 +28,12 @@ Geometry (every case)
 
 Timing of the targets' behaviours (by the nominal TCPA, i.e. seconds before her ``t_c``)
     * ``holds``: course and speed throughout.
-    * ``givesway``: what the rules ask of HER role. A give-way ship in a crossing and either
-      ship in a head-on meeting alters 40 deg to starboard at TCPA 480 s (60 deg if 40 would not
-      take her 600 m clear of a USV that held on: rule 16's "early and substantial"), and comes
-      back to her course 60 s after her closest approach. An overtaking ship alters 20 deg to
+    * ``givesway``: what the rules ask of HER role. A give-way ship in a crossing alters 40 deg
+      to starboard at TCPA 480 s (60 deg if 40 would not take her 600 m clear of a USV that held
+      on: rule 16's "early and substantial"); a ship meeting the USV head-on alters 30 deg to
+      starboard at TCPA 480 s (each ship does half the work; 40 or 60 if 30 would not clear).
+      Both come back to their course 60 s (rounded up to the half minute) after their closest
+      approach to a USV that held on. An overtaking ship alters 20 deg to
       starboard at TCPA 480 s and steadies on her old course once she is 600 m off the USV's
       track, passing it on a parallel course. A stand-on ship's lawful behaviour is to hold on
       (rule 17(a)(i)), so ``givesway`` is not generated for her (it would duplicate ``holds``).
@@ -592,7 +594,7 @@ def _rule(enc: Encounter) -> str:
             " ability to manoeuvre shall, if the circumstances of the case admit, avoid impeding"
             " the safe passage of a vessel constrained by her draught; she navigates with"
             " particular caution (18(d)(ii)); if risk of collision does arise, rule 14 applies"
-            " to both (rule 8(f)(iii))."
+            " to both (rules 8(f)(ii) and (iii))."
         )
     if st in STATIONARY:
         return (
@@ -660,8 +662,10 @@ def _does(p: Placed) -> str:
     gw = enc.give_way
     if enc.behaviour == "holds":
         base = "she holds her course and speed" + ("" if p.extra_orders else " throughout")
-        if enc.nav_status in PRIVILEGED or enc.nav_status == "constrained_by_draught":
-            note = ", as she may"
+        if enc.nav_status in PRIVILEGED:
+            note = ", as rule 17(a)(i) asks of her, so far as her condition allows"
+        elif enc.nav_status == "constrained_by_draught":
+            note = ", navigating with particular caution (rule 18(d)(ii))"
         elif gw == "usv":
             note = ", as rule 17(a)(i) requires of her"
         else:
