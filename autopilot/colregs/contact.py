@@ -1,0 +1,138 @@
+"""Geometry as value objects: the own ship's state and the motion her situation is judged on,
+and each tracked ship's geometry relative to her (a contact, as MOOS-IvP's contact behaviours
+see one)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from autopilot.colregs.cpa import Cpa, cpa
+from autopilot.geometry import bearing, velocity, wrap_2pi
+from autopilot.tracking.filters import Estimate
+
+KN = 1852.0 / 3600.0
+#: AIS navigational status (ITU-R M.1371 table 45) that make a ship a fixed obstacle, and those
+#: the own ship (power-driven, under way) keeps out of the way of (rule 18).
+AT_ANCHOR, NOT_UNDER_COMMAND, RESTRICTED, CONSTRAINED, MOORED, AGROUND = 1, 2, 3, 4, 5, 6
+FISHING, SAILING = 7, 8
+FIXED = frozenset({AT_ANCHOR, MOORED, AGROUND})
+RULE_18 = frozenset({NOT_UNDER_COMMAND, RESTRICTED, CONSTRAINED, FISHING, SAILING})
+
+
+@dataclass(frozen=True, slots=True)
+class OwnState:
+    """The own ship as her telemetry gives her: position, heading (where the bow points) and
+    course and speed over ground."""
+
+    t_s: float
+    north_m: float
+    east_m: float
+    heading_rad: float
+    cog_rad: float
+    sog_m_s: float
+
+    @property
+    def ne(self) -> tuple[float, float]:
+        return (self.north_m, self.east_m)
+
+
+@dataclass(frozen=True, slots=True)
+class Motion:
+    """The own motion a situation is judged on: course over ground and speed when settled; the
+    planned course and speed while she is still getting under way or turning onto it (a COG of
+    an accelerating, turning boat says nothing about where she will go)."""
+
+    course_rad: float
+    speed_m_s: float
+    settled: bool
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        return velocity(self.course_rad, self.speed_m_s)
+
+
+@dataclass(frozen=True, slots=True)
+class Target:
+    """What the tracker and the AIS static reports say of one ship."""
+
+    mmsi: int
+    estimate: Estimate
+    nav_status: int | None = None
+    length_m: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Contact:
+    """One ship relative to the own ship now."""
+
+    mmsi: int
+    estimate: Estimate
+    nav_status: int | None
+    length_m: float
+    range_m: float
+    bearing_rad: float  # true bearing from the own ship
+    beta_t_deg: float  # relative bearing of the ship from the own course, [0, 360)
+    beta_o_deg: float  # relative bearing of the own ship from the ship's course, [0, 360)
+    now: Cpa  # on the own motion
+    safe_m: float  # the distance to keep from her
+
+    @property
+    def ne(self) -> tuple[float, float]:
+        return (self.estimate.north_m, self.estimate.east_m)
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        return (self.estimate.vn_m_s, self.estimate.ve_m_s)
+
+    @property
+    def course_rad(self) -> float:
+        return self.estimate.cog_rad
+
+    @property
+    def speed_m_s(self) -> float:
+        return self.estimate.sog_m_s
+
+    def stationary(self, stationary_kn: float) -> bool:
+        return self.nav_status in FIXED or self.speed_m_s < stationary_kn * KN
+
+    @property
+    def special(self) -> bool:
+        """Not under command, restricted, constrained by her draught, fishing or sailing."""
+        return self.nav_status in RULE_18
+
+    def sigma_m(self, dt_s: np.ndarray) -> np.ndarray:
+        """The track's position uncertainty ``dt_s`` ahead (conservative sigma)."""
+        return np.asarray(
+            [self.estimate.sigma_after_m(float(t)) for t in np.atleast_1d(dt_s)], dtype=float
+        )
+
+
+def contact(
+    own: OwnState,
+    motion: Motion,
+    target: Target,
+    safe_distance_m: float,
+    ship_lengths: float,
+    default_length_m: float,
+) -> Contact:
+    est = target.estimate
+    ne = (est.north_m, est.east_m)
+    true_bearing = bearing(own.ne, ne)
+    beta_t = math.degrees(wrap_2pi(true_bearing - motion.course_rad)) % 360.0
+    beta_o = math.degrees(wrap_2pi(true_bearing + math.pi - est.cog_rad)) % 360.0
+    length = target.length_m if target.length_m else default_length_m
+    return Contact(
+        mmsi=target.mmsi,
+        estimate=est,
+        nav_status=target.nav_status,
+        length_m=length,
+        range_m=math.hypot(ne[0] - own.north_m, ne[1] - own.east_m),
+        bearing_rad=true_bearing,
+        beta_t_deg=beta_t,
+        beta_o_deg=beta_o,
+        now=cpa(own.ne, motion.velocity, ne, (est.vn_m_s, est.ve_m_s)),
+        safe_m=max(safe_distance_m, ship_lengths * length),
+    )
