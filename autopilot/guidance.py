@@ -1,18 +1,43 @@
-"""Line-of-sight path following (lookahead-based LOS, Fossen's Handbook ch. 12).
+"""Line-of-sight path following (lookahead-based LOS, Fossen's Handbook of Marine Craft
+Hydrodynamics and Motion Control, ch. 12).
 
 On the segment from ``wp[k]`` to ``wp[k+1]`` with path angle ``alpha``, along-track distance
 ``s`` and cross-track error ``e`` (positive to starboard of the path), the desired course is
-``alpha + atan(-e / lookahead)``. The segment switches when the vessel is within the acceptance
-radius of ``wp[k+1]`` or has passed it along-track (``s >= segment length``), so a waypoint
-missed while avoiding a ship is not chased back. After the last waypoint: ``finished``.
+``alpha + atan(-e / lookahead)``.
+
+Switching. Fossen gives two criteria: a circle of acceptance around the next waypoint, and the
+along-track distance left to it. Both are used; the second with a lead, so that the turn starts
+before the corner instead of at it. A vessel turning on a circle of radius ``R = U / r`` (speed
+over rate of turn) joins the next leg of a corner of course change ``theta`` where the circle is
+tangent to both legs, ``R tan(theta / 2)`` before the waypoint; and the steering needs time to
+get into the turn and out of it, during which the vessel runs on: ``U * lag`` more, as a
+navigator lays off the wheel-over point ahead of the tangent point. So the segment switches when
+the along-track distance left is within ``R tan(theta / 2) + U * lag`` (at most half the shorter
+adjacent leg, so that two corners never claim the same stretch and a hairpin, whose tangent
+circle is at infinity, turns in the middle of its legs). Without the lag term a 90 deg corner at
+4 m/s overshoots the next leg by 16 m with this hull (its heading loop, 0.3 rad/s, is far slower
+than its 15 deg/s rate limit). ArduPilot Rover's AR_WPNav turns early too, in its own terms: the
+next leg's S-curve starts before the corner once the turn's mid point is within
+``max(WP_RADIUS, TURN_RADIUS)`` of it and its lateral acceleration is within the limit. Passing
+the waypoint along-track always switches (the lead only brings that line forward), so a waypoint
+missed while avoiding a ship is not chased back.
+
+The last waypoint has no lead: ``finished`` inside the circle of acceptance (a few metres, like
+ArduPilot's 2 m ``WP_RADIUS``: a 50 m circle would also switch every corner before its lead) or
+past it along-track.
+
+The rate and the lag are what the guidance assumes of the hull: its own configuration
+(``Colav``), since the companion computer knows the boat only through it.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from itertools import pairwise
 
-from autopilot.geometry import wrap_2pi
+from autopilot.geometry import wrap_2pi, wrap_pi
+from usv_wire.scenario import Colav
 
 
 @dataclass(frozen=True, slots=True)
@@ -24,17 +49,70 @@ class LosOutput:
     finished: bool
 
 
+def turning_radius_m(speed_m_s: float, turn_rate_rad_s: float) -> float:
+    """Radius of a steady turn: ``R = U / r``."""
+    return speed_m_s / turn_rate_rad_s
+
+
+def corner_lead_m(
+    radius_m: float, course_change_rad: float, speed_m_s: float = 0.0, lag_s: float = 0.0
+) -> float:
+    """How far before a waypoint the turn onto the next leg must begin: ``R tan(|theta| / 2)``,
+    where a circle of radius ``R`` tangent to both legs touches them, plus ``U * lag`` run while
+    the steering gets into and out of the turn."""
+    return radius_m * math.tan(min(abs(course_change_rad), math.pi) / 2.0) + speed_m_s * lag_s
+
+
 class LosGuidance:
+    """LOS along a polyline, turning early at its corners and arriving at its end.
+
+    ``speed_m_s`` is the planned speed; None (unknown) means no corner lead.
+    """
+
     def __init__(
-        self, waypoints: list[tuple[float, float]], lookahead_m: float, acceptance_m: float
+        self,
+        waypoints: list[tuple[float, float]],
+        lookahead_m: float,
+        acceptance_m: float,
+        *,
+        speed_m_s: float | None = None,
+        turn_rate_rad_s: float = math.radians(15.0),
+        lag_s: float = 4.5,
     ) -> None:
         if len(waypoints) < 2:
             raise ValueError("a path needs at least two waypoints")
+        if turn_rate_rad_s <= 0.0:
+            raise ValueError("the turn rate must be positive")
         self.waypoints = waypoints
         self.lookahead_m = lookahead_m
         self.acceptance_m = acceptance_m
+        self.speed_m_s = speed_m_s
+        lengths = [math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in pairwise(waypoints)]
+        courses = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in pairwise(waypoints)]
+        speed = speed_m_s or 0.0
+        radius = turning_radius_m(speed, turn_rate_rad_s)
+        #: Per waypoint index: how far before it (along-track) the segment switches.
+        self.lead_m = [0.0] * len(waypoints)
+        for i in range(1, len(waypoints) - 1):
+            theta = wrap_pi(courses[i] - courses[i - 1])
+            lead = corner_lead_m(radius, theta, speed, lag_s)
+            self.lead_m[i] = min(lead, 0.5 * min(lengths[i - 1], lengths[i]))
         self.target = 1
         self.finished = False
+
+    @classmethod
+    def for_colav(
+        cls, waypoints: list[tuple[float, float]], colav: Colav, speed_m_s: float
+    ) -> LosGuidance:
+        """The guidance as a scenario's ``[colav]`` configures it, at the planned speed."""
+        return cls(
+            waypoints,
+            colav.lookahead_m,
+            colav.acceptance_radius_m,
+            speed_m_s=speed_m_s,
+            turn_rate_rad_s=math.radians(colav.turn_rate_deg_s),
+            lag_s=colav.steering_lag_s,
+        )
 
     def _geometry(self, ne: tuple[float, float]) -> tuple[float, float, float, float]:
         (n0, e0), (n1, e1) = self.waypoints[self.target - 1], self.waypoints[self.target]
@@ -47,10 +125,10 @@ class LosGuidance:
 
     def update(self, ne: tuple[float, float]) -> LosOutput:
         while not self.finished:
-            alpha, length, along, cross = self._geometry(ne)
+            _, length, along, _ = self._geometry(ne)
             n1, e1 = self.waypoints[self.target]
-            reached = math.hypot(ne[0] - n1, ne[1] - e1) <= self.acceptance_m or along >= length
-            if not reached:
+            near = math.hypot(ne[0] - n1, ne[1] - e1) <= self.acceptance_m
+            if not (near or along >= length - self.lead_m[self.target]):
                 break
             if self.target == len(self.waypoints) - 1:
                 self.finished = True

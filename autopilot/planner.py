@@ -115,7 +115,7 @@ class Planner:
         self.c = colav
         self.mode = mode or colav.mode
         self.speed = planned_speed_m_s
-        self.guidance = LosGuidance(path_ne, colav.lookahead_m, colav.acceptance_radius_m)
+        self.guidance = LosGuidance.for_colav(path_ne, colav, planned_speed_m_s)
         self.latch = EncounterLatch(
             clear_m=colav.safe_distance_m, drop_m=1.25 * colav.detection_range_m
         )

@@ -6,8 +6,14 @@ import math
 
 import pytest
 
-from autopilot.guidance import LosGuidance
+from autopilot.guidance import (
+    LosGuidance,
+    corner_lead_m,
+    turning_radius_m,
+)
 from autopilot.mission import MissionError, from_qgc_wpl
+
+L_PATH = [(0.0, 0.0), (800.0, 0.0), (800.0, 800.0)]
 
 
 def test_cross_track_sign_and_los_course():
@@ -25,6 +31,42 @@ def test_switching_by_acceptance_radius_and_along_track():
     assert los.update((1010.0, 600.0)).segment == 2
     assert los.update((990.0, 1200.0)).segment == 3  # passed along-track, 200 m off
     assert los.update((10.0, 1000.0)).finished
+
+
+def test_turning_radius_and_corner_lead_by_hand():
+    # 4 m/s at 15 deg/s = 0.2618 rad/s: R = 4 / 0.2618 = 15.28 m
+    r = math.radians(15.0)
+    assert turning_radius_m(4.0, r) == pytest.approx(15.279, abs=1e-3)
+    # the tangent circle touches the legs R tan(theta / 2) from the corner
+    assert corner_lead_m(15.279, math.radians(90.0)) == pytest.approx(15.279, abs=1e-3)
+    assert corner_lead_m(15.279, math.radians(60.0)) == pytest.approx(8.821, abs=1e-3)
+    assert corner_lead_m(15.279, math.radians(-120.0)) == pytest.approx(26.464, abs=1e-3)
+    assert corner_lead_m(15.279, 0.0) == 0.0
+    # plus the run during the steering's 4.5 s: 15.28 + 4 * 4.5 = 33.28 m
+    assert corner_lead_m(15.279, math.radians(90.0), 4.0, 4.5) == pytest.approx(33.279, abs=1e-3)
+
+
+def test_turns_the_lead_before_a_corner():
+    los = LosGuidance(
+        L_PATH, 100.0, 3.0, speed_m_s=4.0, turn_rate_rad_s=math.radians(15.0), lag_s=4.5
+    )
+    assert los.lead_m == pytest.approx([0.0, 33.279, 0.0], abs=1e-3)  # nothing at the end
+    assert los.update((766.0, 0.0)).segment == 1  # 34 m to go
+    out = los.update((767.0, 0.0))  # 33 m to go: turn
+    assert out.segment == 2
+    # on the next leg's line 33 m before its start: 90 deg less atan(33 / 100)
+    assert math.degrees(out.course_rad) == pytest.approx(90.0 - 18.26, abs=0.01)
+
+
+def test_lead_is_at_most_half_the_shorter_leg_and_a_missed_waypoint_still_switches():
+    # a 170 deg corner between 60 m legs: R tan(85 deg) = 175 m, capped at 30 m
+    hairpin = [(0.0, 0.0), (60.0, 0.0), (60.0 + 60.0 * math.cos(math.radians(170.0)), 10.42)]
+    los = LosGuidance(hairpin, 100.0, 3.0, speed_m_s=4.0, lag_s=0.0)
+    assert los.lead_m[1] == pytest.approx(30.0)
+    # 200 m to port of the L's first leg (avoiding a ship), level with the turn: switches
+    los = LosGuidance(L_PATH, 100.0, 3.0, speed_m_s=4.0)
+    assert los.update((700.0, -200.0)).segment == 1
+    assert los.update((770.0, -200.0)).segment == 2
 
 
 def test_qgc_wpl_file(tmp_path):

@@ -130,7 +130,18 @@ class Colav(_Table, frozen=True):
     stand_on_tcpa_s: Positive = 180.0
     widen_dcpa_by_sigma: NonNeg = 1.0
     lookahead_m: Positive = 400.0
-    acceptance_radius_m: Positive = 50.0
+    #: Circle of acceptance of every waypoint, and so where the path ends: the last waypoint is
+    #: reached inside it or on passing it along-track (``autopilot.guidance``). ArduPilot's
+    #: WP_RADIUS is 2 m; 3 m is under half this 8 m hull's length and above the cross-track
+    #: error it holds in the default disturbances, so an approach ends inside it, not abeam.
+    acceptance_radius_m: Positive = 3.0
+    #: What the guidance assumes of the hull to turn early at a corner, by ``R tan(theta / 2) +
+    #: U * lag`` with ``R = U / rate``: the rate of turn the heading controller asks in a turn
+    #: (15 deg/s for the Telemetron USV) and the time the steering takes to get into and out of
+    #: it (measured on the plant: at 4-12 m/s a course step joins the new line 4-6.6 s of run later
+    #: than a circle at 15 deg/s would; 4.5 s balances cutting the corner against overshooting).
+    turn_rate_deg_s: Positive = 15.0
+    steering_lag_s: NonNeg = 4.5
     filter: Literal["imm", "cv-paper"] = "imm"
 
 
