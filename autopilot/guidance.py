@@ -22,12 +22,19 @@ next leg's S-curve starts before the corner once the turn's mid point is within
 the waypoint along-track always switches (the lead only brings that line forward), so a waypoint
 missed while avoiding a ship is not chased back.
 
-The last waypoint has no lead: ``finished`` inside the circle of acceptance (a few metres, like
-ArduPilot's 2 m ``WP_RADIUS``: a 50 m circle would also switch every corner before its lead) or
-past it along-track.
+The last waypoint is a place to arrive at: no lead, and ``finished`` only inside the circle of
+acceptance (a few metres, like ArduPilot's 2 m ``WP_RADIUS``; a 50 m circle would also switch
+every corner before its lead) or past it along-track. Towards it the speed limit is
+``sqrt(2 a d)``, ``d`` the distance left along the path: the speed from which the deceleration
+``a`` stops the vessel at the point, so that it arrives slowly (at ``sqrt(2 a radius)``) instead
+of at full speed 50 m short, or beyond the point. And the LOS point never lies beyond the end of
+the path: within the lookahead of the last waypoint the vessel steers at the waypoint itself, so
+that the drift of a slow approach, which a 400 m lookahead hardly corrects, does not take it past
+the point outside the circle (without this the mission path of the process tests ended 3.7-7.3 m
+off in four of five seeds of the default disturbances).
 
-The rate and the lag are what the guidance assumes of the hull: its own configuration
-(``Colav``), since the companion computer knows the boat only through it.
+The rate, the lag and the deceleration are what the guidance assumes of the hull: its own
+configuration (``Colav``), since the companion computer knows the boat only through it.
 """
 
 from __future__ import annotations
@@ -47,6 +54,9 @@ class LosOutput:
     along_track_m: float
     segment: int  # index of the waypoint the vessel is heading for
     finished: bool
+    #: Not to be exceeded so as to stop at the last waypoint; None while the path left is longer
+    #: than the braking distance from the planned speed; 0.0 once finished.
+    speed_limit_m_s: float | None = None
 
 
 def turning_radius_m(speed_m_s: float, turn_rate_rad_s: float) -> float:
@@ -63,10 +73,16 @@ def corner_lead_m(
     return radius_m * math.tan(min(abs(course_change_rad), math.pi) / 2.0) + speed_m_s * lag_s
 
 
+def arrival_speed_limit_m_s(distance_m: float, decel_m_s2: float) -> float:
+    """Speed from which ``decel_m_s2`` stops the vessel within ``distance_m``: ``sqrt(2 a d)``."""
+    return math.sqrt(2.0 * decel_m_s2 * max(distance_m, 0.0))
+
+
 class LosGuidance:
     """LOS along a polyline, turning early at its corners and arriving at its end.
 
-    ``speed_m_s`` is the planned speed; None (unknown) means no corner lead.
+    ``speed_m_s`` is the planned speed; None (unknown) means no corner lead, and the arrival
+    limit reported everywhere.
     """
 
     def __init__(
@@ -78,15 +94,17 @@ class LosGuidance:
         speed_m_s: float | None = None,
         turn_rate_rad_s: float = math.radians(15.0),
         lag_s: float = 4.5,
+        decel_m_s2: float = 0.2,
     ) -> None:
         if len(waypoints) < 2:
             raise ValueError("a path needs at least two waypoints")
-        if turn_rate_rad_s <= 0.0:
-            raise ValueError("the turn rate must be positive")
+        if turn_rate_rad_s <= 0.0 or decel_m_s2 <= 0.0:
+            raise ValueError("the turn rate and the deceleration must be positive")
         self.waypoints = waypoints
         self.lookahead_m = lookahead_m
         self.acceptance_m = acceptance_m
         self.speed_m_s = speed_m_s
+        self.decel_m_s2 = decel_m_s2
         lengths = [math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in pairwise(waypoints)]
         courses = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in pairwise(waypoints)]
         speed = speed_m_s or 0.0
@@ -97,6 +115,8 @@ class LosGuidance:
             theta = wrap_pi(courses[i] - courses[i - 1])
             lead = corner_lead_m(radius, theta, speed, lag_s)
             self.lead_m[i] = min(lead, 0.5 * min(lengths[i - 1], lengths[i]))
+        #: Per waypoint index: the path's length from it to the last waypoint.
+        self.beyond_m = [sum(lengths[i:]) for i in range(len(waypoints))]
         self.target = 1
         self.finished = False
 
@@ -112,6 +132,7 @@ class LosGuidance:
             speed_m_s=speed_m_s,
             turn_rate_rad_s=math.radians(colav.turn_rate_deg_s),
             lag_s=colav.steering_lag_s,
+            decel_m_s2=colav.arrival_decel_m_s2,
         )
 
     def _geometry(self, ne: tuple[float, float]) -> tuple[float, float, float, float]:
@@ -134,6 +155,19 @@ class LosGuidance:
                 self.finished = True
                 break
             self.target += 1
-        alpha, _, along, cross = self._geometry(ne)
-        course = wrap_2pi(alpha + math.atan2(-cross, self.lookahead_m))
-        return LosOutput(course, cross, along, self.target, self.finished)
+        alpha, length, along, cross = self._geometry(ne)
+        lookahead = self.lookahead_m
+        if self.target == len(self.waypoints) - 1:
+            lookahead = min(lookahead, max(length - along, 0.0))  # at most the path's end
+        course = wrap_2pi(alpha + math.atan2(-cross, lookahead))
+        return LosOutput(course, cross, along, self.target, self.finished, self._limit(ne))
+
+    def _limit(self, ne: tuple[float, float]) -> float | None:
+        if self.finished:
+            return 0.0
+        n1, e1 = self.waypoints[self.target]
+        left = math.hypot(ne[0] - n1, ne[1] - e1) + self.beyond_m[self.target]
+        limit = arrival_speed_limit_m_s(left, self.decel_m_s2)
+        if self.speed_m_s is not None and limit >= self.speed_m_s:
+            return None
+        return limit

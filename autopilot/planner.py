@@ -46,6 +46,9 @@ REVIEW_S = 10.0
 EASE_FRACTIONS = (1.0, 0.75, 0.5, 0.25, 0.0)  # 0.0: same course, speed back if safe
 NOT_ACTING_COURSE_RAD = math.radians(10.0)
 NOT_ACTING_SPEED_FRACTION = 0.25
+#: Behaviours that follow the path at the planned speed, and so slow down for its end. Stand-on
+#: keeps course and speed (rule 17(a)(i)); a manoeuvre keeps the speed it chose.
+PATH_BEHAVIOURS = frozenset({"los", "resume"})
 
 
 @dataclass(frozen=True, slots=True)
@@ -202,6 +205,9 @@ class Planner:
             command = self._paper(own, los.course_rad, views, situations)
         else:
             command = self._colregs(own, los.course_rad, views, situations)
+        if los.speed_limit_m_s is not None and command.behaviour in PATH_BEHAVIOURS:
+            # arriving: slow down to stop at the last waypoint (a manoeuvre keeps its speed)
+            command = replace(command, speed_m_s=min(command.speed_m_s, los.speed_limit_m_s))
         return replace(command, cross_track_m=los.cross_track_m)
 
     def _describe(

@@ -8,10 +8,12 @@ import pytest
 
 from autopilot.guidance import (
     LosGuidance,
+    arrival_speed_limit_m_s,
     corner_lead_m,
     turning_radius_m,
 )
 from autopilot.mission import MissionError, from_qgc_wpl
+from usv_wire.scenario import Colav
 
 L_PATH = [(0.0, 0.0), (800.0, 0.0), (800.0, 800.0)]
 
@@ -67,6 +69,35 @@ def test_lead_is_at_most_half_the_shorter_leg_and_a_missed_waypoint_still_switch
     los = LosGuidance(L_PATH, 100.0, 3.0, speed_m_s=4.0)
     assert los.update((700.0, -200.0)).segment == 1
     assert los.update((770.0, -200.0)).segment == 2
+
+
+def test_final_approach_speed_limit_by_hand():
+    # sqrt(2 a d): 0.2 m/s^2 over 10 m is 2.0 m/s; over 39 m 3.95 m/s
+    assert arrival_speed_limit_m_s(10.0, 0.2) == pytest.approx(2.0)
+    assert arrival_speed_limit_m_s(39.0, 0.2) == pytest.approx(3.9497, abs=1e-4)
+    assert arrival_speed_limit_m_s(-1.0, 0.2) == 0.0
+    los = LosGuidance([(0.0, 0.0), (1000.0, 0.0)], 100.0, 3.0, speed_m_s=4.0, decel_m_s2=0.2)
+    assert los.update((500.0, 0.0)).speed_limit_m_s is None  # far: the planned speed holds
+    assert los.update((960.0, 0.0)).speed_limit_m_s is None  # 40 m: exactly 4 m/s, no limit
+    assert los.update((961.0, 0.0)).speed_limit_m_s == pytest.approx(3.9497, abs=1e-4)
+    assert los.update((990.0, 0.0)).speed_limit_m_s == pytest.approx(2.0)
+    # the distance left is along the path: 5 m to the corner and 5 m of the last leg
+    los = LosGuidance([(0.0, 0.0), (100.0, 0.0), (100.0, 5.0)], 100.0, 1.0, decel_m_s2=0.2)
+    assert los.update((95.0, 0.0)).speed_limit_m_s == pytest.approx(2.0)
+
+
+def test_arrives_at_the_last_waypoint_not_near_it():
+    assert Colav().acceptance_radius_m == 3.0  # was 50 m: the boat stopped 50 m short
+    los = LosGuidance([(0.0, 0.0), (1000.0, 0.0)], 400.0, 3.0, speed_m_s=4.0)
+    assert not los.update((996.0, 0.0)).finished  # 4 m short
+    # within the lookahead of the end the LOS point is the waypoint: steer at it
+    out = los.update((990.0, 5.0))
+    assert math.degrees(out.course_rad) == pytest.approx(333.435, abs=1e-3)  # atan2(-5, 10)
+    out = los.update((997.1, 0.0))
+    assert out.finished and out.speed_limit_m_s == 0.0
+    abeam = LosGuidance([(0.0, 0.0), (1000.0, 0.0)], 400.0, 3.0, speed_m_s=4.0)
+    assert not abeam.update((999.0, 10.0)).finished
+    assert abeam.update((1000.5, 10.0)).finished  # missed: passed along-track
 
 
 def test_qgc_wpl_file(tmp_path):

@@ -142,6 +142,10 @@ class Colav(_Table, frozen=True):
     #: than a circle at 15 deg/s would; 4.5 s balances cutting the corner against overshooting).
     turn_rate_deg_s: Positive = 15.0
     steering_lag_s: NonNeg = 4.5
+    #: Deceleration of the approach to the last waypoint, ``speed <= sqrt(2 a d)``: 0.2 m/s^2
+    #: brings the planned 5 m/s down over 62 m (eight boat lengths), well inside what the hull's
+    #: drag and astern thrust give, and leaves 1.1 m/s at the 3 m radius.
+    arrival_decel_m_s2: Positive = 0.2
     filter: Literal["imm", "cv-paper"] = "imm"
 
 
