@@ -86,6 +86,8 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
             writer.decision(decision)
             last_decision = decision
         if command.finished:
+            for tr in truths:
+                writer.truth(tr, last=True)
             fw.set_mode(Mode.HOLD, t)
             result.arrived = True
             break

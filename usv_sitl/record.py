@@ -55,8 +55,12 @@ class RecordWriter:
         writer.writerow(fields)
         return writer
 
-    def truth(self, t: Truth) -> None:
-        if t.t_s + 1e-6 < self._next_truth[t.mmsi]:
+    def truth(self, t: Truth, *, last: bool = False) -> None:
+        """A row per vessel every ``TRUTH_PERIOD_S``; ``last``: the run ends at this sample, which
+        is written whatever the period (where a vessel arrived, not where it was up to a second
+        before), unless it already was."""
+        due = t.t_s + 1e-6 >= self._next_truth[t.mmsi]
+        if not (due or (last and t.t_s > self._next_truth[t.mmsi] - TRUTH_PERIOD_S + 1e-6)):
             return
         self._next_truth[t.mmsi] = t.t_s + TRUTH_PERIOD_S
         self._truth.writerow(
