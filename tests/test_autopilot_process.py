@@ -75,13 +75,24 @@ def test_follows_the_mission_and_holds_at_the_end(running):
     )
     steady = [t for t in truth.items if t.t_s > 30.0]
     on_legs = [t for t in steady if math.hypot(t.north_m - 800.0, t.east_m) > 150.0]
-    # on the legs the boat holds the line; at the corner it switches 50 m early (the acceptance
-    # radius) and may cut it by up to 50 m * sin 45 deg
+    # on the legs the boat holds the line; it turns the corner R tan 45 deg + U lag = 5 m/s /
+    # 15 deg/s + 5 m/s * 4.5 s = 41.6 m early, and a turn inside the triangle between there, the
+    # corner and 41.6 m along the next leg is never more than 41.6 / 2 m from the legs
     assert max(cross_track(t.north_m, t.east_m) for t in on_legs) < 5.0
-    assert max(cross_track(t.north_m, t.east_m) for t in steady) < 50.0 * math.sin(math.pi / 4)
+    assert max(cross_track(t.north_m, t.east_m) for t in steady) < 41.6 / 2
     assert gcs.pump(
         lambda: gcs.last.get("HEARTBEAT") is not None and gcs.last["HEARTBEAT"].custom_mode == 4
     )
+    # it arrived at the last waypoint (inside the 3 m acceptance radius) and stopped there (the
+    # first moment at rest: the plant's HOLD then creeps astern, its speed integrator wound up)
+    arrived = next(d.t_s for d in decisions.items if d.behaviour == "finished")
+
+    def at_rest(ts: list[Truth]) -> list[Truth]:
+        return [t for t in ts if t.utc_s > arrived and t.sog_m_s < 0.2]
+
+    assert truth.wait_for(lambda ts: bool(at_rest(ts)), 30.0)
+    rest = at_rest(truth.items)[0]
+    assert math.hypot(rest.north_m - 800.0, rest.east_m - 600.0) < 3.0
 
 
 def test_vehicle_stops_by_itself_when_the_autopilot_dies(running):
