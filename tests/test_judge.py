@@ -94,9 +94,22 @@ def test_a_stand_on_that_has_not_acted_at_tcpa_30_s_fails_rule_17b(tmp_path, act
 
 
 def test_a_return_to_the_path_before_past_and_clear_fails(tmp_path):
+    """40 deg to starboard from 20 s to 150 s puts the USV 5 sin 40 x 130 = 417.8 m off the
+    other's line; back on 000 she would pass that far off: 82 m inside the safe distance."""
     e, _ = judged(tmp_path, [own(steps(0.0, (20, 40.0), (150, 0.0))), head_on()])
     bad = failed(e)
-    assert bad[("8(d)", "held until past and clear")] == pytest.approx(10.0 - 40.0)
+    assert bad[("8(d)", "held until past and clear")] == pytest.approx(417.8 - 500.0, abs=0.5)
+
+
+def test_an_alteration_eased_while_still_passing_well_clear_is_held(tmp_path):
+    """60 deg to starboard, eased to 40 deg at 200 s with the other passing 1.2 km off: rule
+    8(d) asks for a safe passing distance, not for the helm to stay hard over."""
+    e, _ = judged(
+        tmp_path, [own(steps(0.0, (20, 60.0), (200, 40.0), (600, 0.0))), from_starboard()]
+    )
+    assert e.compliant, e.verdict()
+    (held,) = [c for c in e.checks if c.name == "held until past and clear"]
+    assert held.passed and held.margin is not None and held.margin > 500.0
 
 
 def test_a_succession_of_five_degree_steps_is_not_readily_apparent(tmp_path):
@@ -112,7 +125,9 @@ def test_a_zigzag_between_manoeuvres_fails(tmp_path):
     zigzag = steps(0.0, *[(20 + 40 * k, 40.0 if k % 2 == 0 else 10.0) for k in range(8)])
     e, _ = judged(tmp_path, [own(zigzag), head_on()])
     bad = failed(e)
-    assert bad == {("8(d)", "held until past and clear"): pytest.approx(10.0 - 30.0)}
+    # eased to 10 deg at 60 s, 128.6 m off her line, closing at 9.92 m/s from 2447 m: she
+    # would pass 128.6 + 5 sin 10 x 246.7 = 342.7 m off
+    assert bad == {("8(d)", "held until past and clear"): pytest.approx(342.7 - 500.0, abs=3.0)}
 
 
 # -- textbook manoeuvres ---------------------------------------------------------------------
@@ -166,10 +181,10 @@ def test_a_textbook_manoeuvre_passes(tmp_path, case):
 
 def test_a_departure_forced_by_a_ship_turning_the_wrong_way_is_reported_apart(tmp_path):
     """Head-on: the USV turns 40 deg to starboard at 20 s; at 60 s the other turns 40 deg to
-    port, into the USV's new course (passing 128 m off); the USV's port turn at 120 s departs
-    from rule 14, and the evidence is the other's unlawful alteration."""
+    port, into the USV's new course (passing 128 m off); the USV's port turn at 210 s, the CPA
+    170 s away, departs from rule 14, and the evidence is the other's unlawful alteration."""
     ships = [
-        own(steps(0.0, (20, 40.0), (120, 300.0), (400, 0.0))),
+        own(steps(0.0, (20, 40.0), (210, 300.0), (400, 0.0))),
         head_on(steps(180.0, (60, 140.0))),
     ]
     e, verdict = judged(tmp_path, ships)
@@ -184,7 +199,7 @@ def test_a_departure_forced_by_a_ship_turning_the_wrong_way_is_reported_apart(tm
 
 def test_the_same_port_turn_with_a_lawful_other_ship_is_a_violation(tmp_path):
     ships = [
-        own(steps(0.0, (20, 40.0), (120, 300.0), (400, 0.0))),
+        own(steps(0.0, (20, 40.0), (210, 300.0), (400, 0.0))),
         head_on(steps(180.0, (60, 220.0))),
     ]
     e, verdict = judged(tmp_path, ships)
@@ -208,3 +223,95 @@ def test_standing_on_for_one_ship_while_giving_way_to_another_is_a_conflict_of_d
     assert stand_on.situation == "crossing-stand-on" and stand_on.compliant, stand_on.verdict()
     assert {d.kind for d in stand_on.departures} == {"conflicting duties"}
     assert verdict.violations == 0 and verdict.departures >= 1
+
+
+# -- the examiner's cases (a review of the judge by a master mariner; each was a wrong verdict) --
+
+
+@pytest.mark.parametrize("her_turn", [120.0, 125.0, 130.0])
+def test_a_stand_on_that_stops_when_the_give_way_ship_is_acting_fails(tmp_path, her_turn):
+    """She turns to pass astern (458-605 m had the USV held on); the USV stops at 230 s and
+    they pass 20-231 m off: her keeping clear never licensed the USV to act."""
+    ships = [own(steps(0.0), steps(5.0, (230, 0.5))), from_port(steps(90.0, (150, her_turn)))]
+    e, _ = judged(tmp_path, ships)
+    names = {name for _, name in failed(e)}
+    assert names & {"keep speed", "not making it worse"}, e.verdict()
+
+
+def test_a_stand_on_turning_into_an_overtaker_that_would_pass_clear_fails(tmp_path):
+    ships = [own(steps(0.0, (380, 40.0))), Ship(TARGET, (-1500.0, 350.0), steps(0.0), steps(8.0))]
+    e, _ = judged(tmp_path, ships)
+    assert e.situation == "being-overtaken"
+    assert ("17(a)(ii)", "not making it worse") in failed(e) or (
+        "17(a)(i)",
+        "keep course",
+    ) in failed(e)
+
+
+@pytest.mark.parametrize("her_turn_at", [None, 280.0])
+def test_a_large_port_turn_for_a_ship_on_the_port_side_fails_17c(tmp_path, her_turn_at):
+    theirs = steps(90.0) if her_turn_at is None else steps(90.0, (her_turn_at, 150.0))
+    e, _ = judged(tmp_path, [own(steps(0.0, (250, -60.0))), from_port(theirs)])
+    assert ("17(c)", "no port turn") in failed(e), e.verdict()
+
+
+def test_a_far_ship_is_no_conflict_of_duties(tmp_path):
+    """Stopping for a ship from port that is already turning to pass astern, with a ship from
+    starboard 5 km off (her CPA at about 850 s) as the excuse: not a conflict of duties."""
+    far = Ship(SECOND, (4300.0, 3900.0), steps(270.0), steps(5.0))
+    ships = [own(steps(0.0), steps(5.0, (100, 0.5))), from_port(steps(90.0, (60, 130.0))), far]
+    verdict = assess(scenario(), write(tmp_path, ships))
+    (e,) = [x for x in verdict.own if x.other_mmsi == TARGET]
+    assert not e.compliant and not e.departures, e.verdict()
+
+
+def test_a_twitch_of_the_helm_does_not_make_a_late_alteration_early(tmp_path):
+    e, _ = judged(
+        tmp_path, [own(steps(0.0, (20, 8.0), (60, 0.0), (200, 60.0), (600, 0.0))), head_on()]
+    )
+    assert ("16", "early") in failed(e)
+
+
+def test_a_record_that_ends_before_the_deadline_decides_nothing(tmp_path):
+    e, _ = judged(tmp_path, [own(steps(0.0)), head_on()], seconds=50)
+    assert not e.complete and not e.violations
+    assert "record ends" in e.verdict()
+
+
+def test_a_fishing_vessel_overtaking_the_usv_is_an_overtaking_ship(tmp_path):
+    fisher = Ship(TARGET, (-1500.0, 250.0), steps(0.0), steps(8.0), nav_status=7)
+    e, _ = judged(tmp_path, [own(steps(0.0)), fisher])
+    assert e.situation == "being-overtaken" and e.role == "stand-on"
+
+
+def test_a_port_turn_for_a_ship_crossing_from_the_starboard_quarter_is_lawful(tmp_path):
+    """Rule 15 forbids crossing ahead; a ship 110 deg on the bow is passed well clear to port."""
+    quarter = Ship(TARGET, (-652.0, 1791.0), steps(326.0), steps(8.0))
+    e, _ = judged(tmp_path, [own(steps(0.0, (20, -40.0))), quarter])
+    assert e.situation == "crossing-give-way"
+    assert e.compliant, e.verdict()
+
+
+def test_an_overtaker_passing_120_m_abeam_does_not_put_the_usv_in_extremis(tmp_path):
+    e, _ = judged(
+        tmp_path, [own(steps(0.0)), Ship(TARGET, (-1500.0, 120.0), steps(0.0), steps(8.0))]
+    )
+    assert ("17(b)", "act when in extremis") not in failed(e)
+
+
+def test_running_alongside_is_not_past_and_clear(tmp_path):
+    """Turning onto her course at her speed stops the closing, it does not pass her."""
+    e, verdict = judged(tmp_path, [own(steps(0.0, (20, -90.0), (600, 0.0))), from_starboard()])
+    assert len([x for x in verdict.own if x.other_mmsi == TARGET]) == 1
+    assert e.clear_t_s is None or e.clear_t_s > 600.0
+
+
+def test_a_ship_making_way_is_no_obstacle_whatever_her_status_says(tmp_path):
+    anchored = Ship(TARGET, (3000.0, 0.0), steps(180.0), steps(5.0), nav_status=1)
+    e, _ = judged(tmp_path, [own(steps(0.0)), anchored])
+    assert e.situation == "head-on"
+
+
+def test_the_verdict_says_by_what_standard(tmp_path):
+    _, verdict = judged(tmp_path, [own(steps(0.0)), head_on()], judge="safe_distance_m = 400.0")
+    assert verdict.standard == {"safe_distance_m": 400.0}

@@ -116,5 +116,5 @@ def test_a_start_up_speed_dip_is_not_the_action(tmp_path):
     rec = write_truth(tmp_path, own, westbound)
     (e,) = scoring.score(parse(SCENARIO), rec)["encounters"]
     (early,) = [c for c in e["episodes"][0]["checks"] if c["name"] == "early"]
-    assert early["t_s"] == 20.0  # the turn, not the dip at 1 s
+    assert early["t_s"] == 19.0  # the turn (its last sample on the old course), not the dip
     assert e["compliant"], e["verdict"]

@@ -7,18 +7,25 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Any
 
+import msgspec
+
 from usv_sitl.judge import giveway, standon
 from usv_sitl.judge.context import Context
-from usv_sitl.judge.departures import excuse
+from usv_sitl.judge.departures import Dues, excuse
 from usv_sitl.judge.manoeuvre import analyse
 from usv_sitl.judge.signals import Pair, Track, tracks
-from usv_sitl.judge.situation import Episode, Role, episodes
+from usv_sitl.judge.situation import Episode, Role, Situation, episodes
 from usv_sitl.judge.verdict import Encounter
 from usv_sitl.record import Record
 from usv_wire.scenario import Judge, Scenario
 
+READINGS = {
+    Situation.HEAD_ON: " [in doubt, read as head-on: rule 14(c)]",
+    Situation.OBSTACLE: " [a ship making under 2 kn, kept clear of as an obstacle]",
+}
 
-def judge_episode(pair: Pair, episode: Episode, judge: Judge) -> Encounter:
+
+def judge_reading(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter, Context]:
     s = episode.situation
     manoeuvre = analyse(pair, episode, judge, settle=s.role is not Role.STAND_ON)
     ctx = Context(pair, episode, manoeuvre, judge)
@@ -28,7 +35,7 @@ def judge_episode(pair: Pair, episode: Episode, judge: Judge) -> Encounter:
         checks = []
     else:
         checks = giveway.checks(ctx)
-    return Encounter(
+    encounter = Encounter(
         subject_mmsi=pair.subject.mmsi,
         other_mmsi=pair.other.mmsi,
         situation=s.label,
@@ -42,9 +49,23 @@ def judge_episode(pair: Pair, episode: Episode, judge: Judge) -> Encounter:
         heading_at_risk_deg=round(manoeuvre.heading_ref_deg, 1),
         checks=checks,
     )
+    return encounter, ctx
 
 
-def conduct(pair: Pair, judge: Judge) -> list[Encounter]:
+def judge_episode(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter, Context]:
+    """The plain reading of the situation, unless another the rules allow in doubt finds the
+    conduct lawful where the plain one does not."""
+    plain = judge_reading(pair, episode, judge)
+    best = plain
+    for situation in episode.readings[1:]:
+        other = judge_reading(pair, episode.read_as(situation), judge)
+        if len(other[0].violations) < len(best[0].violations):
+            best = other
+            best[0].reading = READINGS.get(situation, "")
+    return best
+
+
+def conduct(pair: Pair, judge: Judge) -> list[tuple[Encounter, Context]]:
     return [judge_episode(pair, e, judge) for e in episodes(pair, judge)]
 
 
@@ -52,6 +73,7 @@ def conduct(pair: Pair, judge: Judge) -> list[Encounter]:
 class RunVerdict:
     own: list[Encounter]  # the own ship's conduct, encounter by encounter
     others: list[Encounter]  # the other ships' conduct towards the own ship
+    standard: dict[str, Any]  # the [judge] values that differ from the defaults
 
     @property
     def violations(self) -> int:
@@ -70,9 +92,18 @@ class RunVerdict:
             "departures": self.departures,
             "violations_by_rule": self.by_rule(),
             "compliant_encounters": sum(e.compliant for e in self.own),
+            "incomplete_encounters": sum(not e.complete for e in self.own),
+            "standard": self.standard,
             "encounters": [e.as_dict() for e in self.own],
             "other_ships": [e.as_dict() for e in self.others if e.checks],
         }
+
+
+def standard(judge: Judge) -> dict[str, Any]:
+    """The thresholds that differ from the defaults: a verdict says by what standard it was
+    reached."""
+    mine, default = msgspec.structs.asdict(judge), msgspec.structs.asdict(Judge())
+    return {k: v for k, v in mine.items() if v != default[k]}
 
 
 def assess(scenario: Scenario, rec: Record) -> RunVerdict:
@@ -80,8 +111,16 @@ def assess(scenario: Scenario, rec: Record) -> RunVerdict:
     series = tracks(rec)
     own: Track = series[rec.own_mmsi]
     pairs = {m: Pair.of(own, t) for m, t in series.items() if m != rec.own_mmsi}
-    own_conduct = [e for p in pairs.values() for e in conduct(p, judge)]
-    others = [e for p in pairs.values() for e in conduct(p.mirrored(), judge)]
-    own_conduct.sort(key=lambda e: (e.first_risk_t_s, e.other_mmsi))
-    excuse(own_conduct, others, pairs, judge)
-    return RunVerdict(own_conduct, others)
+    judged = [x for p in pairs.values() for x in conduct(p, judge)]
+    others = [e for p in pairs.values() for e, _ in conduct(p.mirrored(), judge)]
+    dues = Dues({}, {})
+    for e, ctx in judged:
+        if e.role == Role.GIVE_WAY.value:
+            due, _ = ctx.due
+            m = ctx.manoeuvre
+            onset = m.substantial_onset(judge.substantial_course_deg, (1.0, -1.0), True)
+            dues.due_s[id(e)] = ctx.time(due) if due is not None else None
+            dues.acted_s[id(e)] = ctx.time(onset) if onset is not None else None
+    own_conduct = sorted((e for e, _ in judged), key=lambda e: (e.first_risk_t_s, e.other_mmsi))
+    excuse(own_conduct, others, pairs, dues, judge)
+    return RunVerdict(own_conduct, others, standard(judge))

@@ -7,6 +7,7 @@ from functools import cached_property
 
 import numpy as np
 
+from usv_sitl.judge.geometry import distance_after, velocity
 from usv_sitl.judge.manoeuvre import Manoeuvre
 from usv_sitl.judge.signals import Pair
 from usv_sitl.judge.situation import Episode, risk
@@ -36,18 +37,42 @@ class Context:
     def risk(self) -> np.ndarray:
         return risk(self.pair, self.judge)
 
+    @cached_property
+    def held_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """The subject's velocity had she held the course and speed of her reference sample."""
+        m, n = self.manoeuvre, len(self.t)
+        vn, ve = velocity(np.array([m.heading_ref_deg]), np.array([m.speed_ref_m_s]))
+        return np.full(n, vn[0]), np.full(n, ve[0])
+
+    @cached_property
+    def risk_had_she_held_on(self) -> np.ndarray:
+        return risk(self.pair, self.judge, self.held_velocity)
+
+    @cached_property
+    def cpa_had_she_held_on(self) -> tuple[np.ndarray, np.ndarray]:
+        """(TCPA, passing distance at the CPA or the horizon) had she held on."""
+        tcpa, _ = self.pair.cpa_with(self.held_velocity)
+        tau = np.clip(tcpa, 0.0, self.judge.risk_tcpa_s)
+        w = self.pair.relative_velocity_with(self.held_velocity)
+        return tcpa, distance_after(*self.pair.offset, *w, tau)
+
     @property
     def span(self) -> np.ndarray:
         """The episode's samples, first risk to past and clear."""
         return window(len(self.t), self.episode.start, self.episode.end + 1)
 
     @cached_property
-    def action_deadline(self) -> int:
+    def due(self) -> tuple[int | None, bool]:
         """When the give-way vessel must have begun to act (rule 16, "early"): the range below
         ``early_range_m`` or the TCPA below ``early_tcpa_s``, but never sooner than
-        ``reaction_s`` after the risk arose."""
+        ``reaction_s`` after the risk arose. ``(None, True)``: it never came due (the episode
+        ended first); ``(None, False)``: the record ends before it could."""
         j, p, e = self.judge, self.pair, self.episode
         late = (p.range_m < j.early_range_m) | ((p.tcpa_s > 0.0) & (p.tcpa_s < j.early_tcpa_s))
         due = first(late, e.start, e.end + 1)
-        floor = self.index_at(self.time(e.start) + j.reaction_s)
-        return max(due if due is not None else e.end, min(floor, e.end))
+        floor_t = self.time(e.start) + j.reaction_s
+        if due is None:
+            return None, e.cleared
+        if floor_t > self.time(len(self.t) - 1):
+            return None, False
+        return max(due, self.index_at(floor_t)), True

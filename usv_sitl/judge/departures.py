@@ -1,17 +1,25 @@
 """Rule 2(b): a departure from the rules made necessary to avoid immediate danger is reported
-apart from a violation, with its evidence. Two kinds are recognised:
+apart from a violation, with its evidence; so is an outcome the own ship is not at fault for.
 
-* the other vessel acted unlawfully first (she turned into the own ship's lawful action,
-  stopped when she had to stand on, ...: an *action* of hers that the judge found unlawful from
-  her own point of view, not a mere failure to act, for which rule 17 already provides), and at
-  the moment of the own ship's departure that vessel was an immediate danger: passing closer
-  than the safe distance within the risk horizon, or already within it;
-* conflicting duties in a multi-ship encounter: the own ship left her course while she had to
-  stand on for one ship because she had to keep out of the way of another at the same time.
+* Departure, "other vessel unlawful": an *act* of the own ship's that broke a rule (a turn to
+  port, leaving the stand-on course, ...), made at least ``extremis_reaction_s`` after an
+  unlawful *act* of a ship (her own alteration or change of speed, judged from her own point
+  of view; a failure of hers to act is not evidence, rule 17 already provides for it), when
+  that ship was an immediate danger on the motion departed from: passing inside her safe
+  distance within ``immediate_tcpa_s``.
+* Departure, "conflicting duties": the own ship left her course while she had to stand on for
+  one ship because, at the same time, she had to keep out of the way of another whose action was
+  due (within ``apparent_within_s`` of its deadline) and for whom her action began then.
+* Not at fault: an outcome (passing distance or side, crossing ahead) towards a ship that had
+  acted unlawfully first, in an episode in which the own ship made no unlawful act of her own.
 
 A failure to act (late, too small, standing on into extremis) is never excused."""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
 
 from usv_sitl.judge.signals import Pair
 from usv_sitl.judge.situation import Role
@@ -19,24 +27,32 @@ from usv_sitl.judge.verdict import Check, Departure, Encounter
 from usv_wire.scenario import Judge
 
 
+@dataclass(frozen=True)
+class Dues:
+    """When each own-ship give-way episode's action was due and when her action for it began."""
+
+    due_s: dict[int, float | None]  # by id() of the Encounter
+    acted_s: dict[int, float | None]
+
+
 def _index(pair: Pair, t_s: float) -> int:
-    k = int((pair.t_s < t_s - 1e-6).sum())
-    return min(k, len(pair) - 1)
+    return min(int(np.searchsorted(pair.t_s, t_s - 1e-6)), len(pair) - 1)
 
 
-def in_danger(pair: Pair, t_s: float, safe_m: float, judge: Judge) -> bool:
-    """Immediate danger from the other just before ``t_s``, on the motion departed from."""
+def immediate_danger(pair: Pair, t_s: float, judge: Judge) -> tuple[bool, str]:
+    """On the motion just before ``t_s``."""
     k = max(_index(pair, t_s) - 1, 0)
-    if pair.range_m[k] < safe_m:
-        return True
-    return bool(pair.dcpa_m[k] < safe_m and 0.0 < pair.tcpa_s[k] < judge.risk_tcpa_s)
+    safe = float(pair.safe_distance_m(judge)[k])
+    rng, dcpa, tcpa = float(pair.range_m[k]), float(pair.dcpa_m[k]), float(pair.tcpa_s[k])
+    danger = rng < safe or (dcpa < safe and 0.0 < tcpa <= judge.immediate_tcpa_s)
+    return danger, f"{rng:.0f} m off, passing {dcpa:.0f} m in {tcpa:.0f} s"
 
 
-def _unlawful_acts(conduct: list[Encounter], other: int, before_s: float) -> list[Check]:
+def _unlawful_acts(conduct: list[Encounter], ship: int, before_s: float) -> list[Check]:
     return [
         c
         for e in conduct
-        if e.subject_mmsi == other
+        if e.subject_mmsi == ship
         for c in e.violations
         if c.kind == "act" and c.t_s <= before_s
     ]
@@ -46,50 +62,72 @@ def excuse(
     own: list[Encounter],
     conduct: list[Encounter],
     pairs: dict[int, Pair],
+    dues: Dues,
     judge: Judge,
 ) -> None:
-    """Mark the own ship's failed checks that rule 2(b) excuses, in place."""
+    """Record, in place, the own ship's failed checks that rule 2(b) excuses."""
     for encounter in own:
+        acts_failed = any(c.kind == "act" for c in encounter.violations)
         for check in list(encounter.violations):
-            if check.kind not in ("act", "outcome"):
-                continue
-            departure = _by_other_vessel(check, conduct, pairs, judge) or _by_duty(
-                check, encounter, own
-            )
-            if departure is not None:
-                encounter.departures.append(departure)
+            if check.kind == "act":
+                found = _by_other_vessel(check, conduct, pairs, judge) or _by_duty(
+                    check, encounter, own, dues, judge
+                )
+            elif check.kind == "outcome" and not acts_failed:
+                found = _not_at_fault(check, encounter, conduct)
+            else:
+                found = None
+            if found is not None:
+                encounter.departures.append(found)
 
 
 def _by_other_vessel(
     check: Check, conduct: list[Encounter], pairs: dict[int, Pair], judge: Judge
 ) -> Departure | None:
-    for other, pair in pairs.items():
-        acts = _unlawful_acts(conduct, other, check.t_s)
-        safe_m = max(judge.safe_distance_m, judge.safe_distance_lengths * pair.other.length_m[0])
-        if acts and in_danger(pair, check.t_s, safe_m, judge):
-            k = max(_index(pair, check.t_s) - 1, 0)
+    for ship, pair in pairs.items():
+        acts = _unlawful_acts(conduct, ship, check.t_s - judge.extremis_reaction_s)
+        if not acts:
+            continue
+        danger, how = immediate_danger(pair, check.t_s, judge)
+        if danger:
             first = acts[0]
             evidence = (
-                f"{other} had acted unlawfully first (t={first.t_s:.0f} s, rule {first.rule} "
-                f"{first.name}: {first.reason}); at t={check.t_s:.0f} s she was "
-                f"{pair.range_m[k]:.0f} m off, passing {pair.dcpa_m[k]:.0f} m in "
-                f"{pair.tcpa_s[k]:.0f} s"
+                f"{ship} had acted unlawfully first (t={first.t_s:.0f} s, rule {first.rule} "
+                f"{first.name}: {first.reason}); at t={check.t_s:.0f} s she was {how}"
             )
             return Departure(check, "other vessel unlawful", evidence)
     return None
 
 
-def _by_duty(check: Check, encounter: Encounter, own: list[Encounter]) -> Departure | None:
+def _by_duty(
+    check: Check, encounter: Encounter, own: list[Encounter], dues: Dues, judge: Judge
+) -> Departure | None:
     if not check.rule.startswith("17(a)"):
         return None
     for other in own:
         if other is encounter or other.role != Role.GIVE_WAY.value:
             continue
         end = other.clear_t_s if other.clear_t_s is not None else float("inf")
-        if other.first_risk_t_s <= check.t_s <= end:
+        due, acted = dues.due_s.get(id(other)), dues.acted_s.get(id(other))
+        if due is None or acted is None or not other.first_risk_t_s <= check.t_s <= end:
+            continue
+        served = acted <= check.t_s + judge.extremis_reaction_s
+        if served and check.t_s >= due - judge.apparent_within_s:
             evidence = (
                 f"at t={check.t_s:.0f} s she had to keep out of the way of {other.other_mmsi} "
-                f"({other.situation}, rule {other.rule}) at the same time"
+                f"({other.situation}, rule {other.rule}), her action due by t={due:.0f} s"
             )
             return Departure(check, "conflicting duties", evidence)
     return None
+
+
+def _not_at_fault(check: Check, encounter: Encounter, conduct: list[Encounter]) -> Departure | None:
+    acts = _unlawful_acts(conduct, encounter.other_mmsi, check.t_s)
+    if not acts:
+        return None
+    first = acts[0]
+    evidence = (
+        f"{encounter.other_mmsi} had acted unlawfully (t={first.t_s:.0f} s, rule {first.rule} "
+        f"{first.name}: {first.reason})"
+    )
+    return Departure(check, "not at fault", evidence)

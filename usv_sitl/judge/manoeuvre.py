@@ -11,15 +11,15 @@ import numpy as np
 from usv_sitl.judge.geometry import wrap180
 from usv_sitl.judge.signals import Pair
 from usv_sitl.judge.situation import Episode
-from usv_sitl.judge.temporal import first, last, sustained
+from usv_sitl.judge.temporal import first, last, samples, sustained
 from usv_wire.scenario import Judge
 
 ACTION_DEG = 5.0  # a heading change beyond this is an action (steering and yaw noise are below)
 ACTION_SPEED_FRACTION = 0.2  # a speed loss beyond this, held 10 s, is an action
-SPEED_HELD_S = 10
-SETTLED_S = 20  # a course is settled when it has stayed within SETTLED_DEG this long
+SPEED_HELD_S = 10.0
+SETTLED_S = 20.0  # a course is settled when it has stayed within SETTLED_DEG this long
 SETTLED_DEG = 3.0
-LOOK_BACK_S = 300
+LOOK_BACK_S = 300.0
 
 
 @dataclass(frozen=True)
@@ -51,6 +51,9 @@ class Manoeuvre:
         k = int(np.argmax(span))
         return float(span[k]), self.ref + k
 
+    def main_side(self) -> float:
+        return 1.0 if self.largest(1.0)[0] >= self.largest(-1.0)[0] else -1.0
+
     def reached(self, side: float, degrees: float) -> int | None:
         return first(side * self.alteration_deg >= degrees, self.ref, self.end + 1)
 
@@ -69,17 +72,40 @@ class Manoeuvre:
         lowest = float(np.min(self.held_speed_m_s[self.ref : self.end + 1]))
         return lowest / max(self.speed_ref_m_s, 0.1), first(self.slow, self.ref, self.end + 1)
 
+    def speed_onset(self) -> tuple[int, int] | None:
+        """(began, reached) of the speed reduction that became substantial."""
+        reached = first(self.slow, self.ref, self.end + 1)
+        if reached is None:
+            return None
+        began = last(
+            self.held_speed_m_s >= (1.0 - ACTION_SPEED_FRACTION) * self.speed_ref_m_s,
+            self.ref,
+            reached + 1,
+        )
+        return (began if began is not None else self.ref), reached
 
-def _settled(heading: np.ndarray, i: int) -> bool:
-    if i < SETTLED_S:
+    def substantial_onset(
+        self, degrees: float, sides: tuple[float, ...], speed_counts: bool
+    ) -> int | None:
+        """When the first action that became substantial began: an alteration of ``degrees``
+        to one of ``sides``, or (where ``speed_counts``) a substantial speed reduction."""
+        begins = [o[0] for s in sides if (o := self.onset(s, degrees)) is not None]
+        if speed_counts and (o := self.speed_onset()) is not None:
+            begins.append(o[0])
+        return min(begins) if begins else None
+
+
+def _settled(heading: np.ndarray, i: int, n: int) -> bool:
+    if i < n:
         return i == 0
-    window = wrap180(heading[i - SETTLED_S : i + 1] - heading[i])
+    window = wrap180(heading[i - n : i + 1] - heading[i])
     return bool(np.max(np.abs(window)) <= SETTLED_DEG)
 
 
-def settled_reference(heading: np.ndarray, start: int) -> int:
-    for i in range(start, max(start - LOOK_BACK_S, -1), -1):
-        if _settled(heading, i):
+def settled_reference(t_s: np.ndarray, heading: np.ndarray, start: int) -> int:
+    n = samples(t_s, SETTLED_S)
+    for i in range(start, max(start - samples(t_s, LOOK_BACK_S), -1), -1):
+        if _settled(heading, i, n):
             return i
     return start
 
@@ -88,14 +114,15 @@ def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> 
     """``settle``: measure from the settled course before first risk (give-way vessels); a
     stand-on vessel is measured from her course at first risk itself."""
     s = pair.subject
-    ref = settled_reference(s.heading_deg, episode.start) if settle else episode.start
+    ref = settled_reference(s.t_s, s.heading_deg, episode.start) if settle else episode.start
     heading_ref = float(s.heading_deg[ref])
     speed_ref = float(s.sog_m_s[ref])
     alteration = wrap180(s.heading_deg - heading_ref)
     course_start = first(np.abs(alteration) > ACTION_DEG, ref, episode.end + 1)
-    lost = sustained(s.sog_m_s < (1.0 - ACTION_SPEED_FRACTION) * speed_ref, SPEED_HELD_S)
+    held_n = samples(s.t_s, SPEED_HELD_S)
+    lost = sustained(s.sog_m_s < (1.0 - ACTION_SPEED_FRACTION) * speed_ref, held_n)
     speed_start = first(lost, ref, episode.end + 1)
-    held = rolling_max(s.sog_m_s, SPEED_HELD_S)
+    held = rolling_max(s.sog_m_s, held_n)
     slow = held <= judge.substantial_speed_fraction * speed_ref
     return Manoeuvre(
         ref, episode.end, heading_ref, speed_ref, alteration, course_start, speed_start, held, slow
@@ -103,7 +130,7 @@ def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> 
 
 
 def rolling_max(x: np.ndarray, n: int) -> np.ndarray:
-    """At ``i``: the largest value over ``[i, i + n)`` (the speed held for ``n`` samples)."""
+    """At ``i``: the largest value over ``[i, i + n)`` (the value held for ``n`` samples)."""
     out = x.copy()
     for k in range(1, n):
         out[:-k] = np.maximum(out[:-k], x[k:])

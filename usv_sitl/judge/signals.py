@@ -12,6 +12,7 @@ import numpy as np
 
 from usv_sitl.judge.geometry import bearing_deg, closest_approach, to_body, velocity, wrap360
 from usv_sitl.record import Record
+from usv_wire.scenario import Judge
 
 #: AIS navigational status codes (ITU-R M.1371 table 45) the rules treat apart.
 AT_ANCHOR, NOT_UNDER_COMMAND, RESTRICTED, CONSTRAINED_BY_DRAUGHT = 1, 2, 3, 4
@@ -114,6 +115,27 @@ class Pair:
         vn_s, ve_s = velocity(self.subject.cog_deg, self.subject.sog_m_s)
         vn_o, ve_o = velocity(self.other.cog_deg, self.other.sog_m_s)
         return vn_o - vn_s, ve_o - ve_s
+
+    def relative_velocity_with(
+        self, subject_velocity: tuple[np.ndarray, np.ndarray] | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The relative velocity with the subject's velocity replaced (None: her own)."""
+        if subject_velocity is None:
+            return self.relative_velocity
+        vn_o, ve_o = velocity(self.other.cog_deg, self.other.sog_m_s)
+        return vn_o - subject_velocity[0], ve_o - subject_velocity[1]
+
+    def cpa_with(
+        self, subject_velocity: tuple[np.ndarray, np.ndarray] | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(TCPA, DCPA) from each sample on, the subject moving with ``subject_velocity``."""
+        if subject_velocity is None:
+            return self.cpa
+        return closest_approach(*self.offset, *self.relative_velocity_with(subject_velocity))
+
+    def safe_distance_m(self, judge: Judge) -> np.ndarray:
+        """The distance to keep from the other: the judge's, or a number of her lengths."""
+        return np.maximum(judge.safe_distance_m, judge.safe_distance_lengths * self.other.length_m)
 
     @cached_property
     def range_m(self) -> np.ndarray:

@@ -2,22 +2,26 @@
 first sample of risk to the moment the other ship is past and clear. All from the truth and the
 judge's own thresholds (``[judge]``), never from what the autopilot believed.
 
-Situation at first risk, from the subject's point of view (the rules' order of precedence):
+Situation at first risk, from the subject's point of view, in the rules' order of precedence:
 
 1. the subject is at anchor, moored, aground, not under command, restricted, constrained by her
    draught, fishing or sailing: she has no duty towards a power-driven vessel here (rule 18
    gives the duty to the other), so nothing of hers is judged;
-2. the other is stationary (slower than ``stationary_kn``, or at anchor, moored or aground):
-   an obstacle, to be passed at the safe distance;
-3. the subject comes up with the other from more than 22.5 deg abaft her beam and is closing:
-   overtaking, rule 13, which rule 18 itself yields to;
+2. the other is stationary (slower than ``stationary_kn``, or at anchor, moored or aground and
+   not making more than ``status_speed_kn``): an obstacle, to be passed at the safe distance;
+3. rule 13 (which applies notwithstanding rules 4-18): the subject comes up with the other from
+   more than 22.5 deg abaft her beam and is faster: overtaking; the other does so: being
+   overtaken, and the subject stands on;
 4. the other is not under command, restricted, constrained by her draught, fishing or sailing:
    the subject keeps out of her way (rule 18);
-5. the other comes up from more than 22.5 deg abaft the subject's beam: the subject is being
-   overtaken and stands on (rules 13, 17);
-6. each sees the other within ``head_on_sector_deg`` of her head: head-on, rule 14;
-7. the other is on the subject's starboard side: crossing, the subject gives way (rule 15);
+5. each sees the other within ``head_on_sector_deg`` of her head: head-on, rule 14;
+6. the other is on the subject's starboard side: crossing, the subject gives way (rule 15);
    on her port side: she stands on (rule 17).
+
+Doubt: when each sees the other within ``head_on_sector_deg + doubt_deg`` the subject may treat
+a crossing as head-on (rule 14(c)); when the other makes less than ``slow_kn`` she may be kept
+clear of as an obstacle. :func:`readings` gives every reading the rules allow, the first being
+the plain one; the judge keeps the one under which the subject's conduct was lawful, if any.
 """
 
 from __future__ import annotations
@@ -30,13 +34,14 @@ import numpy as np
 from usv_sitl.judge import signals as sig
 from usv_sitl.judge.geometry import distance_after
 from usv_sitl.judge.signals import Pair
-from usv_sitl.judge.temporal import first, sustained
+from usv_sitl.judge.temporal import first, samples, sustained
 from usv_wire.scenario import Judge
 
 KN = 1852.0 / 3600.0
 ABAFT_BEAM_DEG = 112.5  # rules 13(b) and 21: 22.5 deg abaft the beam
-RISK_PERSIST_S = 5  # samples of risk before it counts (a flicker of geometry is not a risk)
-CLEAR_PERSIST_S = 5
+RISK_PERSIST_S = 5.0  # risk for this long before it counts (a flicker of geometry is not one)
+CLEAR_PERSIST_S = 5.0
+OPENING_M_S = 0.1  # slower relative motion than this is not "opening"
 
 PRIVILEGED = {
     sig.AT_ANCHOR,
@@ -90,36 +95,48 @@ def _ahead(bearing_deg: float, sector_deg: float) -> bool:
     return bearing_deg <= sector_deg or bearing_deg >= 360.0 - sector_deg
 
 
-def _forward_of_beam(bearing_deg: np.ndarray) -> np.ndarray:
+def forward_of_beam(bearing_deg: np.ndarray) -> np.ndarray:
     return (bearing_deg < 90.0) | (bearing_deg > 270.0)
 
 
-def risk(pair: Pair, judge: Judge) -> np.ndarray:
+def risk(
+    pair: Pair, judge: Judge, subject_velocity: tuple[np.ndarray, np.ndarray] | None = None
+) -> np.ndarray:
     """Rule 7 at each sample: closing, and the straight-line passing distance (at the CPA, or
     at the horizon if the CPA lies beyond it: slow closing is risk too once it gets near)
-    below ``risk_dcpa_m``, within ``risk_range_m``."""
-    tcpa = pair.tcpa_s
+    inside the safe distance, within ``risk_range_m``. ``subject_velocity`` replaces the
+    subject's own (e.g. the course and speed she steered when the risk arose)."""
+    tcpa, _ = pair.cpa_with(subject_velocity)
     tau = np.clip(tcpa, 0.0, judge.risk_tcpa_s)
-    passing = distance_after(*pair.offset, *pair.relative_velocity, tau)
-    return (tcpa > 0.0) & (passing < judge.risk_dcpa_m) & (pair.range_m < judge.risk_range_m)
+    passing = distance_after(*pair.offset, *pair.relative_velocity_with(subject_velocity), tau)
+    return (
+        (tcpa > 0.0) & (passing < pair.safe_distance_m(judge)) & (pair.range_m < judge.risk_range_m)
+    )
 
 
-def classify(pair: Pair, i: int, judge: Judge) -> Situation:
+def _stationary(pair: Pair, i: int, judge: Judge) -> bool:
+    speed = float(pair.other.sog_m_s[i])
+    status = int(pair.other.nav_status[i])
+    if status in STATIONARY_STATUS and speed <= judge.status_speed_kn * KN:
+        return True
+    return speed < judge.stationary_kn * KN
+
+
+def classify(pair: Pair, i: int, judge: Judge, sector_deg: float | None = None) -> Situation:
     subject, other = pair.subject, pair.other
     if int(subject.nav_status[i]) in PRIVILEGED:
         return Situation.NO_DUTY
-    status = int(other.nav_status[i])
-    if status in STATIONARY_STATUS or other.sog_m_s[i] < judge.stationary_kn * KN:
+    if _stationary(pair, i, judge):
         return Situation.OBSTACLE
     beta_other = float(pair.bearing_of_other_deg[i])
     beta_subject = float(pair.bearing_of_subject_deg[i])
     if _abaft(beta_subject) and subject.sog_m_s[i] > other.sog_m_s[i]:
         return Situation.OVERTAKING
-    if status in KEEP_OUT_OF_THE_WAY:
-        return Situation.KEEP_OUT_OF_THE_WAY
     if _abaft(beta_other) and other.sog_m_s[i] > subject.sog_m_s[i]:
         return Situation.OVERTAKEN
-    sector = judge.head_on_sector_deg
+    if int(other.nav_status[i]) in KEEP_OUT_OF_THE_WAY:
+        return Situation.KEEP_OUT_OF_THE_WAY
+    sector = judge.head_on_sector_deg if sector_deg is None else sector_deg
     if _ahead(beta_other, sector) and _ahead(beta_subject, sector):
         return Situation.HEAD_ON
     if 0.0 < beta_other < 180.0:
@@ -130,8 +147,20 @@ def classify(pair: Pair, i: int, judge: Judge) -> Situation:
     return Situation.CROSSING_GIVE_WAY if beta_subject >= 180.0 else Situation.CROSSING_STAND_ON
 
 
-def safe_distance_m(pair: Pair, i: int, judge: Judge) -> float:
-    return max(judge.safe_distance_m, judge.safe_distance_lengths * float(pair.other.length_m[i]))
+def readings(pair: Pair, i: int, judge: Judge) -> list[Situation]:
+    """The plain reading first, then the others the rules allow in doubt."""
+    plain = classify(pair, i, judge)
+    out = [plain]
+    wide = classify(pair, i, judge, judge.head_on_sector_deg + judge.doubt_deg)
+    if wide is Situation.HEAD_ON and plain in (
+        Situation.CROSSING_GIVE_WAY,
+        Situation.CROSSING_STAND_ON,
+    ):
+        out.append(Situation.HEAD_ON)  # rule 14(c)
+    slow = pair.other.sog_m_s[i] < judge.slow_kn * KN
+    if slow and plain not in (Situation.OBSTACLE, Situation.NO_DUTY):
+        out.append(Situation.OBSTACLE)
+    return out
 
 
 @dataclass(frozen=True, slots=True)
@@ -146,43 +175,57 @@ class Episode:
     cleared: bool
     safe_m: float
     other_status: int
+    readings: tuple[Situation, ...] = ()
+
+    def read_as(self, situation: Situation) -> Episode:
+        return Episode(
+            situation,
+            self.start,
+            self.end,
+            self.cpa,
+            self.cleared,
+            self.safe_m,
+            self.other_status,
+            self.readings,
+        )
 
 
 def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarray:
-    """Past (the range opening, and one ship abaft the other's beam; for an overtaking, the
-    overtaker forward of the other's beam) and clear (beyond the safe distance)."""
-    opening = (pair.tcpa_s <= 0.0) & (pair.range_m >= safe_m)
+    """Past (the range really opening, and one ship abaft the other's beam; for an overtaking,
+    the overtaker forward of the other's beam) and clear (beyond the safe distance)."""
+    wn, we = pair.relative_velocity
+    opening = (pair.tcpa_s < 0.0) & (np.hypot(wn, we) > OPENING_M_S) & (pair.range_m >= safe_m)
     if situation is Situation.OVERTAKING:
-        past = _forward_of_beam(pair.bearing_of_subject_deg)
+        past = forward_of_beam(pair.bearing_of_subject_deg)
     elif situation is Situation.OVERTAKEN:
-        past = _forward_of_beam(pair.bearing_of_other_deg)
+        past = forward_of_beam(pair.bearing_of_other_deg)
     elif situation is Situation.OBSTACLE:
-        past = ~_forward_of_beam(pair.bearing_of_other_deg)
+        past = ~forward_of_beam(pair.bearing_of_other_deg)
     else:
-        past = ~_forward_of_beam(pair.bearing_of_other_deg) | ~_forward_of_beam(
+        past = ~forward_of_beam(pair.bearing_of_other_deg) | ~forward_of_beam(
             pair.bearing_of_subject_deg
         )
-    return sustained(opening & past, CLEAR_PERSIST_S)
+    return sustained(opening & past, samples(pair.t_s, CLEAR_PERSIST_S))
 
 
 def episodes(pair: Pair, judge: Judge) -> list[Episode]:
     """Every episode of risk between the pair, in order."""
     n = len(pair)
-    persistent = sustained(risk(pair, judge), RISK_PERSIST_S)
+    persistent = sustained(risk(pair, judge), samples(pair.t_s, RISK_PERSIST_S))
     out: list[Episode] = []
     i = 0
     while i < n:
         start = first(persistent, i)
         if start is None:
             break
-        situation = classify(pair, start, judge)
-        safe_m = safe_distance_m(pair, start, judge)
+        options = readings(pair, start, judge)
+        situation = options[0]
+        safe_m = float(pair.safe_distance_m(judge)[start])
         end = first(past_and_clear(pair, situation, safe_m), start + 1)
         cleared = end is not None
         end = end if end is not None else n - 1
         cpa = start + int(np.argmin(pair.range_m[start : end + 1]))
-        out.append(
-            Episode(situation, start, end, cpa, cleared, safe_m, int(pair.other.nav_status[start]))
-        )
+        status = int(pair.other.nav_status[start])
+        out.append(Episode(situation, start, end, cpa, cleared, safe_m, status, tuple(options)))
         i = end + 1
     return out

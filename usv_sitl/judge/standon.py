@@ -1,7 +1,12 @@
 """The duties of the stand-on vessel (rule 17): keep course and speed while the give-way vessel
 may still act (17(a)(i)); she may act once that vessel evidently does not (17(a)(ii)); she must
 act when collision can no longer be avoided by the give-way vessel alone (17(b)); in a crossing
-she does not turn to port for a vessel on her own port side (17(c))."""
+she does not turn to port for a vessel on her own port side (17(c)); and whatever she does must
+not make the passing closer (rules 8(a), 17(a)(ii)).
+
+Whether the give-way vessel "evidently" is not acting, and whether collision could still be
+avoided by her alone, is judged on the passing distance as it would be had the stand-on vessel
+held her course and speed: her own change of course must never be what licenses it."""
 
 from __future__ import annotations
 
@@ -10,24 +15,28 @@ import numpy as np
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.manoeuvre import SPEED_HELD_S, rolling_max
 from usv_sitl.judge.situation import Situation
-from usv_sitl.judge.temporal import always, first, window
+from usv_sitl.judge.temporal import always, first, samples, window
 from usv_sitl.judge.verdict import Check
 
 
 def may_act_from(ctx: Context) -> int | None:
     """17(a)(ii): the first sample at which the give-way vessel is evidently not taking the
-    appropriate action: her own deadline for acting (the same ``early`` limits that bind her),
-    plus the time her action would take to become apparent, has passed and the risk is still
-    there."""
-    after = ctx.index_at(ctx.time(ctx.action_deadline) + ctx.judge.apparent_within_s)
-    return first(ctx.risk, after, ctx.episode.end + 1)
+    appropriate action: her own deadline for acting (the ``early`` limits that bind her) plus
+    the time her action would take to become apparent has passed, and, had the stand-on vessel
+    held on, she would still pass inside the safe distance."""
+    due, _ = ctx.due
+    if due is None:
+        return None
+    after = ctx.index_at(ctx.time(due) + ctx.judge.apparent_within_s)
+    return first(ctx.risk_had_she_held_on, after, ctx.episode.end + 1)
 
 
 def must_act_from(ctx: Context) -> int | None:
-    """17(b): the first sample at which the passing distance is below ``extremis_dcpa_m`` with
-    the CPA within ``extremis_tcpa_s``: the give-way vessel alone can no longer avoid it."""
-    j, p, e = ctx.judge, ctx.pair, ctx.episode
-    extremis = (p.dcpa_m < j.extremis_dcpa_m) & (p.tcpa_s > 0.0) & (p.tcpa_s < j.extremis_tcpa_s)
+    """17(b): the first sample at which, had the stand-on vessel held on, the passing distance
+    is below ``extremis_dcpa_m`` with the CPA within ``extremis_tcpa_s``."""
+    j, e = ctx.judge, ctx.episode
+    tcpa, passing = ctx.cpa_had_she_held_on
+    extremis = (passing < j.extremis_dcpa_m) & (tcpa > 0.0) & (tcpa < j.extremis_tcpa_s)
     return first(extremis, e.start, e.end + 1)
 
 
@@ -40,7 +49,8 @@ def keep_course_and_speed(ctx: Context, until: int) -> list[Check]:
     speed = ctx.pair.subject.sog_m_s
     off_speed = np.abs(speed - m.speed_ref_m_s) / max(m.speed_ref_m_s, 0.1)
     # a change of speed counts when it lasts (10 s), not a dip of a few seconds
-    speed_margin = rolling_max((j.keep_speed_fraction - off_speed) * 100.0, SPEED_HELD_S)
+    held_n = samples(ctx.t, SPEED_HELD_S)
+    speed_margin = rolling_max((j.keep_speed_fraction - off_speed) * 100.0, held_n)
     out = []
     for name, margin, unit, limit in (
         ("keep course", j.keep_course_deg - np.abs(m.alteration_deg), "deg", j.keep_course_deg),
@@ -62,6 +72,7 @@ def keep_course_and_speed(ctx: Context, until: int) -> list[Check]:
 def act_in_extremis(ctx: Context, must: int) -> Check:
     j, m = ctx.judge, ctx.manoeuvre
     t_must = ctx.time(must) + j.extremis_reaction_s
+    determined = t_must <= ctx.time(len(ctx.t) - 1)
     start = m.start
     big = max(m.largest(1.0)[0], m.largest(-1.0)[0]) >= j.substantial_course_deg
     slowed = m.slowed_to()[0] <= j.substantial_speed_fraction
@@ -74,19 +85,26 @@ def act_in_extremis(ctx: Context, must: int) -> Check:
     else:
         reason = f"acted at t={t_act:.0f} s, too late or too little (needed by t={t_must:.0f} s)"
     return Check(
-        "17(b)", "act when in extremis", acted, t_must - t_act, "s", t_must, reason, "omission"
+        "17(b)",
+        "act when in extremis",
+        acted or not determined,
+        t_must - t_act,
+        "s",
+        t_must,
+        reason,
+        "omission",
+        determined,
     )
 
 
-def no_port_turn_for_port_vessel(ctx: Context) -> Check:
-    j, m = ctx.judge, ctx.manoeuvre
-    to_port = ctx.pair.bearing_of_other_deg > 180.0
-    r = always(m.alteration_deg + j.port_tolerance_deg, ctx.span & to_port)
-    if r is None:
-        reason = "the other was never on her port side"
-        return Check(
-            "17(c)", "no port turn", True, None, "deg", ctx.time(ctx.episode.start), reason
-        )
+def no_port_turn_for_port_vessel(ctx: Context) -> Check | None:
+    """17(c), for a ship on the own port side when the risk arose (her side then, not as the
+    own ship's turn swings her round)."""
+    j, m, e = ctx.judge, ctx.manoeuvre, ctx.episode
+    if float(ctx.pair.bearing_of_other_deg[e.start]) <= 180.0:
+        return None
+    r = always(m.alteration_deg + j.port_tolerance_deg, ctx.span)
+    assert r is not None
     at = r.first_breach if r.first_breach is not None else r.worst
     reason = (
         "no turn to port for the vessel on her port side"
@@ -96,13 +114,41 @@ def no_port_turn_for_port_vessel(ctx: Context) -> Check:
     return Check("17(c)", "no port turn", r.holds, r.value, "deg", ctx.time(at), reason)
 
 
+def not_made_worse(ctx: Context) -> Check | None:
+    """Her action must not bring the ships closer than they would have come had she held on
+    (nor inside the safe distance when they would have passed outside it)."""
+    m, e = ctx.manoeuvre, ctx.episode
+    if m.start is None:
+        return None
+    before = max(m.start - 1, e.start)
+    _, passing = ctx.cpa_had_she_held_on
+    would = float(passing[before])
+    k = m.start + int(np.argmin(ctx.pair.range_m[m.start : e.end + 1]))
+    did = float(ctx.pair.range_m[k])
+    allowed = min(would, e.safe_m)
+    passed = did >= allowed - 1.0
+    reason = (
+        f"her action passed {did:.0f} m off; holding on she would have passed {would:.0f} m off"
+    )
+    return Check(
+        "17(a)(ii)",
+        "not making it worse",
+        passed,
+        did - allowed,
+        "m",
+        ctx.time(m.start),
+        reason,
+    )
+
+
 def checks(ctx: Context) -> list[Check]:
     e = ctx.episode
     may, must = may_act_from(ctx), must_act_from(ctx)
     until = min(x for x in (may, must, e.end + 1) if x is not None)
-    out = keep_course_and_speed(ctx, until)
+    out: list[Check | None] = [*keep_course_and_speed(ctx, until)]
     if must is not None:
         out.append(act_in_extremis(ctx, must))
     if e.situation is Situation.CROSSING_STAND_ON:
         out.append(no_port_turn_for_port_vessel(ctx))
-    return out
+    out.append(not_made_worse(ctx))
+    return [c for c in out if c is not None]

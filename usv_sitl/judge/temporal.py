@@ -65,3 +65,11 @@ def window(n: int, start: int, stop: int) -> np.ndarray:
     mask = np.zeros(n, dtype=bool)
     mask[max(start, 0) : max(stop, 0)] = True
     return mask
+
+
+def samples(t_s: np.ndarray, seconds: float) -> int:
+    """How many samples of the series ``t_s`` make ``seconds`` (at least one)."""
+    if len(t_s) < 2:
+        return 1
+    step = float(np.median(np.diff(t_s)))
+    return max(1, round(seconds / max(step, 1e-6)))
