@@ -152,51 +152,61 @@ class Colav(_Table, frozen=True):
 
 class Judge(_Table, frozen=True):
     """Thresholds of the independent COLREGs judge (``usv_sitl.judge``), apart from ``[colav]``
-    on purpose: the examiner's standard must not move when the autopilot is tuned.
+    on purpose: the examiner's standard must not move when the autopilot is tuned. A run's
+    summary records every value that differs from these defaults.
 
     Defaults are for the scale of the scenarios here (an 8 m USV at 5 m/s among 80 m coasters
     at 2-8.5 m/s, AIS in open water), each with where it comes from:
 
-    * risk of collision (rule 7): the straight-line passing distance, taken at the CPA or at the
-      horizon if that comes first, below ``risk_dcpa_m`` = 500 m (close quarters for a small
-      craft and a coaster: about 6 coaster lengths), the CPA within ``risk_tcpa_s`` = 12 min (a
-      radar watch's plotting horizon) and the range below ``risk_range_m`` = 12 km;
+    * one standard for close quarters: risk of collision (rule 7) is a straight-line passing
+      distance (at the CPA, or at the horizon if that comes first) below ``safe_distance_m`` =
+      500 m (about 6 coaster lengths, 0.27 nm; and ``safe_distance_lengths`` = 3 of a larger
+      ship's length), the CPA within ``risk_tcpa_s`` = 12 min (a radar watch's plotting horizon)
+      and the range below ``risk_range_m`` = 12 km; the same distance is the safe passing
+      distance of rules 8(d) and 16 ("keep well clear"): a ship that passes beyond it was never
+      in close quarters, one that passes inside it was;
     * head-on (rule 14): each sees the other within ``head_on_sector_deg`` = 15 deg of her head
-      (the paper's Table II cone; wider than the 6 deg of sidelight overlap because rule 14(c)
-      says that in doubt the situation is head-on); the 22.5 deg abaft the beam of rules 13 and
-      15 is the rules' own number, not a setting;
-    * a vessel slower than ``stationary_kn`` = 0.5 kn, or at anchor, moored or aground, is an
-      obstacle, passed at the safe distance (rule 2, good seamanship);
-    * safe distance (rules 8(d), 16 "keep well clear"): ``safe_distance_m`` = 300 m or
-      ``safe_distance_lengths`` = 3 of the other ship's lengths, whichever is larger (twice the
-      150 m near miss of ``[scoring]``);
-    * early (rule 16): the give-way action begins before the range falls below
-      ``early_range_m`` = 1000 m and before the TCPA falls below ``early_tcpa_s`` = 4 min, or
-      within ``reaction_s`` = 60 s of the risk arising when it arises later than that;
-    * substantial (rules 8(b), 16): at least ``substantial_course_deg`` = 30 deg of course or a
-      speed of at most ``substantial_speed_fraction`` = 0.5 of the speed at first risk (Cockcroft
-      and Lameijer, *A Guide to the Collision Avoidance Rules*, on rule 8(b));
+      (the paper's Table II cone); within ``doubt_deg`` = 7.5 deg more the situation is in doubt
+      and rule 14(c) lets the own ship treat it as head-on, so conduct is judged both ways and
+      the kinder reading kept; 22.5 deg abaft the beam (rules 13, 15) is the rules' own number;
+    * a ship slower than ``stationary_kn`` = 0.5 kn, or at anchor, moored or aground (and not
+      making more than ``status_speed_kn`` = 1 kn, which would belie the status), is an
+      obstacle passed at the safe distance; one slower than ``slow_kn`` = 2 kn may be kept clear
+      of either as an obstacle or by the steering rules;
+    * early (rule 16): the action that becomes substantial begins before the range falls below
+      ``early_range_m`` = 1000 m (0.54 nm, twice the safe distance) and before the TCPA falls
+      below ``early_tcpa_s`` = 4 min, or within ``reaction_s`` = 60 s of the risk arising when
+      it arises later than that;
+    * substantial (rules 8(b), 16): at least ``substantial_course_deg`` = 30 deg of course, or
+      a speed of at most ``substantial_speed_fraction`` = 0.5 of the speed at first risk where
+      the rule allows a speed action (the figures taught with rule 8(b), e.g. in Cockcroft and
+      Lameijer's *Guide to the Collision Avoidance Rules*);
     * readily apparent, not a succession of small alterations (rule 8(b)): the alteration
       reaches its substantial size within ``apparent_within_s`` = 60 s of beginning (twice what a
       coaster turning at 1 deg/s needs for 30 deg);
-    * "no alteration to port" (rules 14, 15, 17(c)) allows ``port_tolerance_deg`` = 5 deg of
-      yaw and steering noise; "held until past and clear" (rules 8(d), 13(d)) allows the
-      alteration to come back ``hold_tolerance_deg`` = 10 deg from its largest before the other
-      ship is past, opening and beyond the safe distance;
+    * "no alteration to port" (rules 14, 17(c); in a crossing, for a ship forward of the beam,
+      as rule 15 is taught) allows ``port_tolerance_deg`` = 5 deg of yaw and steering noise; an
+      alteration eased by more than ``hold_tolerance_deg`` = 10 deg before the other ship is past
+      and clear must still pass her at the safe distance (rule 8(d));
     * stand-on (rule 17(a)(i)) keeps course within ``keep_course_deg`` = 5 deg and speed within
       ``keep_speed_fraction`` = 10 %; she may act (17(a)(ii)) once the give-way vessel's early
-      deadline plus ``apparent_within_s`` has passed with the risk still there; she must act
-      (17(b)) when the passing distance is below ``extremis_dcpa_m`` = 150 m within
-      ``extremis_tcpa_s`` = 90 s (what a coaster needs to avoid alone: turning 1 deg/s she is
-      about 45 deg off her course after 60 s), within ``extremis_reaction_s`` = 10 s.
+      deadline plus ``apparent_within_s`` has passed and, had she held on, the other would pass
+      inside the safe distance; she must act (17(b)) when, had she held on, the passing distance
+      is below ``extremis_dcpa_m`` = 100 m (the 50 m collision distance of ``[scoring]`` and the
+      half lengths) within ``extremis_tcpa_s`` = 90 s (a coaster turning 1 deg/s is only 45 deg
+      off her course after 60 s), within ``extremis_reaction_s`` = 10 s;
+    * rule 2(b): a danger is immediate when, on the motion departed from, the other would pass
+      inside the safe distance within ``immediate_tcpa_s`` = 3 min.
     """
 
-    risk_dcpa_m: Positive = 500.0
     risk_tcpa_s: Positive = 720.0
     risk_range_m: Positive = 12000.0
     head_on_sector_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=45.0)] = 15.0
+    doubt_deg: NonNeg = 7.5
     stationary_kn: NonNeg = 0.5
-    safe_distance_m: Positive = 300.0
+    status_speed_kn: NonNeg = 1.0
+    slow_kn: NonNeg = 2.0
+    safe_distance_m: Positive = 500.0
     safe_distance_lengths: NonNeg = 3.0
     early_range_m: NonNeg = 1000.0
     early_tcpa_s: NonNeg = 240.0
@@ -208,9 +218,10 @@ class Judge(_Table, frozen=True):
     hold_tolerance_deg: NonNeg = 10.0
     keep_course_deg: NonNeg = 5.0
     keep_speed_fraction: Annotated[float, msgspec.Meta(ge=0.0, lt=1.0)] = 0.1
-    extremis_dcpa_m: Positive = 150.0
+    extremis_dcpa_m: Positive = 100.0
     extremis_tcpa_s: Positive = 90.0
     extremis_reaction_s: NonNeg = 10.0
+    immediate_tcpa_s: Positive = 180.0
 
 
 class Scoring(_Table, frozen=True):
