@@ -10,23 +10,25 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from autopilot.planner import Command, OwnState, Planner
+from autopilot.planner import Command, OwnState, Planner, Target, make_planner
 from autopilot.tracking.filters import Estimate, Measurement, Noise
 from autopilot.tracking.tracker import Tracker
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Ais, Colav
-from usv_wire.schemas import AisPosition, Decision, Tracks, TrackState
+from usv_wire.schemas import AisPosition, AisStatic, Decision, Tracks, TrackState
 
 KN = 1852.0 / 3600.0
 
 
 @dataclass(frozen=True, slots=True)
 class OwnFix:
-    """The vehicle's own state as its telemetry gives it."""
+    """The vehicle's own state as its telemetry gives it: heading (where the bow points) and
+    course and speed over ground."""
 
     t_s: float
     lat_deg: float
     lon_deg: float
+    heading_deg: float
     course_deg: float
     speed_m_s: float
 
@@ -47,10 +49,13 @@ class AutopilotCore:
         self.colav = colav
         self.tracker = Tracker(mmsi, colav.filter, noise)
         path = [frame.to_local(lat, lon) for lat, lon in path_latlon]
-        self.planner = Planner(colav, path, planned_speed_m_s, mode)
+        self.planner: Planner = make_planner(colav, path, planned_speed_m_s, mode)
         self.mode = self.planner.mode
         self.last_command: Command | None = None
-        self.last_risk = False
+        #: What the position reports say of each ship's navigational status, and the static
+        #: reports of her length (types 5 and 24: bow + stern), by MMSI.
+        self.nav_status: dict[int, int] = {}
+        self.length_m: dict[int, float] = {}
 
     def measurement(self, report: AisPosition) -> Measurement:
         north, east = self.frame.to_local(report.lat_deg, report.lon_deg)
@@ -61,18 +66,41 @@ class AutopilotCore:
 
     def on_report(self, report: AisPosition) -> str:
         """Track the report; returns what the tracker did with it."""
-        return self.tracker.update(report.mmsi, self.measurement(report))
+        outcome = self.tracker.update(report.mmsi, self.measurement(report))
+        if report.nav_status is not None and outcome != "own_ship":
+            self.nav_status[report.mmsi] = report.nav_status
+        return outcome
+
+    def on_static(self, report: AisStatic) -> None:
+        """A ship's dimensions, for the distance to keep from her."""
+        if report.to_bow_m is not None and report.to_stern_m is not None:
+            length = float(report.to_bow_m + report.to_stern_m)
+            if length > 0.0:
+                self.length_m[report.mmsi] = length
 
     def tick(self, fix: OwnFix) -> Command:
         self.tracker.step(fix.t_s)
         north, east = self.frame.to_local(fix.lat_deg, fix.lon_deg)
-        own = OwnState(fix.t_s, north, east, math.radians(fix.course_deg), fix.speed_m_s)
-        command = self.planner.tick(own, self.estimates())
+        own = OwnState(
+            fix.t_s,
+            north,
+            east,
+            math.radians(fix.heading_deg),
+            math.radians(fix.course_deg),
+            fix.speed_m_s,
+        )
+        command = self.planner.tick(own, self.targets())
         self.last_command = command
         return command
 
     def estimates(self) -> dict[int, Estimate]:
         return {mmsi: track.estimate() for mmsi, track in self.tracker.tracks.items()}
+
+    def targets(self) -> dict[int, Target]:
+        return {
+            mmsi: Target(mmsi, est, self.nav_status.get(mmsi), self.length_m.get(mmsi))
+            for mmsi, est in self.estimates().items()
+        }
 
     def tracks_message(self, t_s: float) -> Tracks:
         states = []
@@ -110,6 +138,8 @@ class AutopilotCore:
             range_m=command.range_m,
             reason=command.reason,
             cross_track_m=command.cross_track_m,
+            units=list(command.units),
+            rules=list(command.rules),
         )
 
 

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 import zenoh
 
 from autopilot.core import AutopilotCore, OwnFix, decision_changed
+from autopilot.helm.command import Command
 from autopilot.link import GUIDED, HOLD, VehicleLink
-from autopilot.planner import Command
 from usv_wire import keys
-from usv_wire.schemas import AisPosition, Codec, Decision
+from usv_wire.schemas import AisPosition, AisStatic, Codec, Decision
 
 log = logging.getLogger(__name__)
 
@@ -53,7 +53,11 @@ class AutopilotNode:
         self._reports = session.declare_subscriber(
             keys.AIS_POSITION_ALL, zenoh.handlers.FifoChannel(10_000)
         )
+        self._statics = session.declare_subscriber(
+            keys.AIS_STATIC_ALL, zenoh.handlers.FifoChannel(1_000)
+        )
         self._codec = Codec(AisPosition)
+        self._static_codec = Codec(AisStatic)
         self._tracks_pub = session.declare_publisher(keys.usv_tracks(core.mmsi))
         self._decision_pub = session.declare_publisher(keys.usv_decision(core.mmsi))
         self._last_decision: Decision | None = None
@@ -101,6 +105,10 @@ class AutopilotNode:
             time.sleep(0.001)
 
     def _take_reports(self) -> int:
+        while (sample := self._statics.try_recv()) is not None:
+            static = self._static_codec.decode(sample.payload.to_bytes())
+            if static is not None:
+                self.core.on_static(static)
         n = 0
         while (sample := self._reports.try_recv()) is not None:
             report = self._codec.decode(sample.payload.to_bytes())
@@ -122,7 +130,8 @@ class AutopilotNode:
         elif not self._commanding and in_guided and not self.finished:
             log.info("vehicle back in GUIDED: commanding again")
             self._commanding = True
-        fix = OwnFix(now, s.lat_deg, s.lon_deg, s.course_deg, s.speed_m_s)
+        heading = s.heading_deg if not math.isnan(s.heading_deg) else s.course_deg
+        fix = OwnFix(now, s.lat_deg, s.lon_deg, heading, s.course_deg, s.speed_m_s)
         command = self.core.tick(fix)
         if self._commanding and not self.finished:
             if command.finished:

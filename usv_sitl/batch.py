@@ -18,7 +18,7 @@ from sitl_plant.world import World
 from usv_sitl.record import RecordWriter
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Scenario
-from usv_wire.schemas import AisPosition, Decision, NmeaSample
+from usv_wire.schemas import AisPosition, AisStatic, Decision, NmeaSample
 
 PLANNER_PERIOD_S = 0.25  # 4 Hz
 TRACKS_PERIOD_S = 1.0
@@ -75,11 +75,13 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
                         result.reports += 1
                         core.on_report(item)
                         tick_now = True
+                    elif isinstance(item, AisStatic):
+                        core.on_static(item)
         if not tick_now:
             continue
         next_tick = max(next_tick, t) + PLANNER_PERIOD_S if t + 1e-9 >= next_tick else next_tick
         me = truths[0]
-        fix = OwnFix(me.utc_s, me.lat_deg, me.lon_deg, me.cog_deg, me.sog_m_s)
+        fix = OwnFix(me.utc_s, me.lat_deg, me.lon_deg, me.heading_deg, me.cog_deg, me.sog_m_s)
         command = core.tick(fix)
         decision = core.decision_message(fix.t_s, command)
         if decision_changed(last_decision, decision):

@@ -18,9 +18,11 @@ Geometry (every case)
     straight path north. Each target is placed so that, if both held course and speed, they would
     meet at the chosen time ``t_c`` with the chosen CPA (0 m unless stated). ``t_c`` is the
     smallest whole minute that puts the target at least 4.8 km away at the start and is at least
-    12 min, so that the USV's default risk test (4 km detection range, DCPA < 500 m within TCPA
-    600 s, :class:`usv_wire.scenario.Colav`) first fires after t = 120 s, with at least three
-    minutes to the CPA, and the risk arises inside the detection range rather than at t = 0.
+    12 min, so that a risk test of 4 km detection range, DCPA < 500 m within TCPA 600 s (the
+    grid's design test, :data:`DESIGN`: the autopilot's defaults when the grid was made, frozen
+    here so that the grid does not move when the autopilot is tuned) first fires after t = 120
+    s, with at least three minutes to the CPA, and the risk arises inside that range rather than
+    at t = 0.
     The path runs 3 km beyond the last meeting point (rounded up to 500 m) so that the judge
     sees the USV resume and finish it; ``duration_s`` is 1.3 x the time to run the path plus
     5 min, so a detour or a slow-down still finishes. Every target is an 80 m coaster
@@ -98,7 +100,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from usv_wire.scenario import Colav, NavStatusName, Scoring
+from usv_wire.scenario import NavStatusName, Scoring
 
 log = logging.getLogger("usv-sitl.grid")
 
@@ -107,7 +109,18 @@ USV_SPEED_M_S = 5.0
 DATUM = (38.0, 121.0)
 FILE_PREFIX = "grid_"
 
-COLAV = Colav()  # the USV's default risk test, which the timing is designed around
+
+@dataclass(frozen=True)
+class DesignTest:
+    """The risk test the grid's timing is designed around."""
+
+    detection_range_m: float = 4000.0
+    dcpa_m: float = 500.0
+    tcpa_s: float = 600.0
+    safe_distance_m: float = 500.0
+
+
+DESIGN = DesignTest()
 COLAV_COLLISION_M = Scoring().collision_m
 MIN_START_RANGE_M = 4800.0  # beyond the 4 km detection range, with margin over the 4.5 km asked
 MIN_T_C_S = 720.0  # the 600 s TCPA window opens after t = 120 s, when the tracks have settled
@@ -125,7 +138,7 @@ GIVE_WAY_TCPA_S = 480.0  # "early": about 8 min before the CPA
 GIVE_WAY_ANGLES_DEG = (40.0, 60.0)  # crossing: the smallest that clears, "substantial"
 HEAD_ON_ANGLES_DEG = (30.0, 40.0, 60.0)  # head-on: each ship does half the work
 OVERTAKER_ANGLE_DEG = 20.0  # an overtaker sheers out, then runs parallel
-GIVE_WAY_CLEAR_M = COLAV.safe_distance_m + 100.0  # she leaves more than the USV's own margin
+GIVE_WAY_CLEAR_M = DESIGN.safe_distance_m + 100.0  # she leaves more than the USV's own margin
 RESUME_AFTER_PASSING_S = 60.0
 WRONG_WAY_TCPA_S = 300.0  # after a lawful USV has begun its own manoeuvre (risk at TCPA <= 600)
 WRONG_WAY_DEG = 35.0
@@ -521,15 +534,15 @@ def place(enc: Encounter, t_c: float, mmsi: int) -> Placed:
     if start_range < MIN_START_RANGE_M - 1.0:
         raise AssertionError(f"{enc}: starts only {start_range:.0f} m away")
     w = math.hypot(*_relative_velocity(enc))
-    det_range = COLAV.detection_range_m
+    det_range = DESIGN.detection_range_m
     detect_t = t_c - math.sqrt(max(det_range**2 - cpa_m**2, 0.0)) / w
     risk_t: float | None = None
-    if cpa_m < COLAV.dcpa_m:
-        risk_t = max(detect_t, t_c - COLAV.tcpa_s)
+    if cpa_m < DESIGN.dcpa_m:
+        risk_t = max(detect_t, t_c - DESIGN.tcpa_s)
         if risk_t < MIN_RISK_T_S or t_c - risk_t < MIN_RISK_LEAD_S:
             raise AssertionError(f"{enc}: risk from t = {risk_t:.0f} s, too early or too late")
     if enc.kind != "static":
-        for at in (0.0, risk_t if risk_t is not None else t_c - COLAV.tcpa_s):
+        for at in (0.0, risk_t if risk_t is not None else t_c - DESIGN.tcpa_s):
             p = (start[0] + vt[0] * at, start[1] + vt[1] * at)
             seen = situation_of(usv_at(at), p, enc.course_deg)
             if seen != enc.kind:
@@ -719,16 +732,16 @@ def _nominal(p: Placed) -> str:
         b = relative_bearing(usv_at(p.cpa_t_s), 0.0, _at(p, p.cpa_t_s))
         meet_side = f", she then bearing {_deg(b)} relative ({sector(b)})"
     risk = (
-        f"risk of collision (DCPA < {COLAV.dcpa_m:.0f} m within TCPA {COLAV.tcpa_s:.0f} s)"
+        f"risk of collision (DCPA < {DESIGN.dcpa_m:.0f} m within TCPA {DESIGN.tcpa_s:.0f} s)"
         f" from t = {p.risk_t_s:.0f} s (TCPA {p.t_c_s - p.risk_t_s:.0f} s)"
         if p.risk_t_s is not None
-        else f"no risk by the USV's test (DCPA {p.cpa_m:.0f} m >= {COLAV.dcpa_m:.0f} m)"
+        else f"no risk by the design test (DCPA {p.cpa_m:.0f} m >= {DESIGN.dcpa_m:.0f} m)"
     )
     text = (
         f"Nominal (MMSI {p.mmsi}, both holding course and speed): CPA {p.cpa_m:.0f} m at"
         f" t = {p.cpa_t_s:.0f} s{meet_side}, {_km(usv_at(p.cpa_t_s)[0])} up the USV's path."
-        f" She starts {_km(p.start_range_m)} off, comes within the USV's"
-        f" {_km(COLAV.detection_range_m)} detection range at t = {max(p.detect_t_s, 0.0):.0f} s;"
+        f" She starts {_km(p.start_range_m)} off, comes within the design"
+        f" {_km(DESIGN.detection_range_m)} detection range at t = {max(p.detect_t_s, 0.0):.0f} s;"
         f" {risk}."
     )
     if p.orders:

@@ -209,7 +209,7 @@ def _separations(ax: Axes, scenario: Scenario, rec: Record, colours: dict[int, s
     for value, style, name in (
         (scenario.scoring.collision_m, "r-", "collision"),
         (scenario.scoring.near_miss_m, "r--", "near miss"),
-        (scenario.colav.safe_distance_m, "g:", "safe distance"),
+        (scenario.judge.safe_distance_m, "g:", "safe distance (judge)"),
     ):
         ax.axhline(value, color=style[0], ls=style[1:], lw=1, label=name)
     ax.set_yscale("log")

@@ -119,17 +119,83 @@ class Ais(_Table, frozen=True):
     jitter_s: NonNeg = 0.2
 
 
+class Risk(_Table, frozen=True):
+    """``[colav.risk]``: when a ship poses a risk of collision (rule 7), as the autopilot sees it
+    through its tracks. A little wider than the judge's close quarters (500 m) so that the
+    autopilot acts on every risk the judge will find, whatever the AIS noise."""
+
+    detection_range_m: Positive = 8000.0
+    dcpa_m: Positive = 650.0  # the passing distance (at the CPA, or at tcpa_s if later) below which
+    tcpa_s: Positive = 720.0
+    inner_range_m: Positive = 750.0  # closing within this range is a risk whatever the CPA
+    widen_by_sigma: NonNeg = 1.0  # passing distances narrowed by this many track sigmas
+
+
+class SafePassing(_Table, frozen=True):
+    """``[colav.safe_passing]``: the distance every candidate course must keep from every ship,
+    the larger of ``distance_m`` and ``ship_lengths`` of her length (from AIS types 5 and 24,
+    ``default_length_m`` until they arrive); predicted over ``horizon_s``."""
+
+    distance_m: Positive = 500.0
+    ship_lengths: NonNeg = 4.0
+    default_length_m: Positive = 100.0
+    horizon_s: Positive = 1200.0
+
+
+class GiveWayRule(_Table, frozen=True):
+    """``[colav.head_on]``, ``[colav.crossing]``, ``[colav.overtaking]``,
+    ``[colav.keep_out_of_the_way]``: how the own ship keeps out of the way under one rule. The
+    alteration is at least ``min_alteration_deg`` (or the speed at most ``speed_fraction`` of
+    the planned speed where the rule allows a speed action), at most ``max_alteration_deg``, and
+    once made is held for ``hold_s`` (rule 8(b): long enough to be seen), then eased at most
+    every ``review_s``, and only while the ship stays outside the risk distance; by no more than
+    ``hold_tolerance_deg`` otherwise, before she is past and clear."""
+
+    min_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=90.0)] = 35.0
+    max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=180.0)] = 120.0
+    speed_fraction: Annotated[float, msgspec.Meta(gt=0.0, lt=1.0)] = 0.45
+    hold_tolerance_deg: NonNeg = 2.0
+    hold_s: NonNeg = 60.0
+    review_s: NonNeg = 30.0
+
+
+class StandOn(_Table, frozen=True):
+    """``[colav.stand_on]``: rule 17. Keep course and speed; act (17(a)(ii)) when the give-way
+    vessel has not opened the passing distance beyond ``act_dcpa_m`` by ``act_tcpa_s`` before
+    the CPA, and not before she has had ``give_way_time_s`` since the risk arose to act and to
+    be seen acting; act at once (17(b)) inside ``extremis_dcpa_m`` within ``extremis_tcpa_s``."""
+
+    act_tcpa_s: Positive = 150.0
+    give_way_time_s: NonNeg = 130.0
+    hold_s: NonNeg = 60.0
+    review_s: NonNeg = 30.0
+    act_dcpa_m: Positive = 400.0
+    extremis_tcpa_s: Positive = 100.0
+    extremis_dcpa_m: Positive = 200.0
+    min_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=180.0)] = 60.0
+
+
+class Encounters(_Table, frozen=True):
+    """``[colav.encounters]``: how a situation is classified. Head-on when each sees the other
+    within ``head_on_deg`` of her head, and, in doubt (rule 14(c)), within ``head_on_deg +
+    doubt_deg``; a ship slower than ``stationary_kn`` is an obstacle. The own course is settled
+    when the speed is at least ``settled_speed_fraction`` of the planned one and the heading has
+    turned less than ``settled_turn_deg`` in the last 10 s; until then the planned course is
+    used, and a situation classified then is classified again once the course is settled."""
+
+    head_on_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=45.0)] = 15.0
+    doubt_deg: NonNeg = 5.0
+    stationary_kn: NonNeg = 0.5
+    settled_speed_fraction: Annotated[float, msgspec.Meta(gt=0.0, le=1.0)] = 0.6
+    settled_turn_deg: Positive = 10.0
+
+
 class Colav(_Table, frozen=True):
-    """Collision-avoidance thresholds (see ``autopilot.colregs`` for how each is used)."""
+    """The autopilot's configuration: behaviour mode, tracking filter, path following, and one
+    table per COLREGs behaviour (``autopilot.helm``)."""
 
     mode: Literal["colregs", "paper"] = "colregs"
-    detection_range_m: Positive = 4000.0
-    dcpa_m: Positive = 500.0
-    tcpa_s: Positive = 600.0
-    safe_distance_m: Positive = 500.0
-    stand_on_dcpa_m: Positive = 250.0
-    stand_on_tcpa_s: Positive = 180.0
-    widen_dcpa_by_sigma: NonNeg = 1.0
+    filter: Literal["imm", "cv-paper"] = "imm"
     lookahead_m: Positive = 400.0
     #: Circle of acceptance of every waypoint, and so where the path ends: the last waypoint is
     #: reached inside it or on passing it along-track (``autopilot.guidance``). ArduPilot's
@@ -147,7 +213,14 @@ class Colav(_Table, frozen=True):
     #: brings the planned 5 m/s down over 62 m (eight boat lengths), well inside what the hull's
     #: drag and astern thrust give, and leaves 1.1 m/s at the 3 m radius.
     arrival_decel_m_s2: Positive = 0.2
-    filter: Literal["imm", "cv-paper"] = "imm"
+    risk: Risk = Risk()
+    safe_passing: SafePassing = SafePassing()
+    head_on: GiveWayRule = GiveWayRule()
+    crossing: GiveWayRule = GiveWayRule()
+    overtaking: GiveWayRule = GiveWayRule()
+    keep_out_of_the_way: GiveWayRule = GiveWayRule()
+    stand_on: StandOn = StandOn()
+    encounters: Encounters = Encounters()
 
 
 class Judge(_Table, frozen=True):
@@ -304,7 +377,9 @@ def _check_consistency(s: Scenario, origin: str) -> None:
                 f"{origin}: targets[{i}].maneuvers: at_s must be in increasing order, got {times}"
             )
     c = s.colav
-    if c.stand_on_dcpa_m > c.dcpa_m:
-        raise ScenarioError(f"{origin}: colav.stand_on_dcpa_m: must not exceed colav.dcpa_m")
+    if c.stand_on.extremis_dcpa_m > c.stand_on.act_dcpa_m:
+        raise ScenarioError(
+            f"{origin}: colav.stand_on.extremis_dcpa_m: must not exceed colav.stand_on.act_dcpa_m"
+        )
     if s.scoring.collision_m >= s.scoring.near_miss_m:
         raise ScenarioError(f"{origin}: scoring.collision_m: must be below scoring.near_miss_m")

@@ -135,6 +135,8 @@ class Decision(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
     range_m: float | None = None
     reason: str = ""
     cross_track_m: float | None = None
+    units: list[str] = []  # the behaviour units that shaped the decision
+    rules: list[str] = []  # the rules they cite
 
 
 T = TypeVar("T")

@@ -96,18 +96,29 @@ class Contact:
         return self.estimate.sog_m_s
 
     def stationary(self, stationary_kn: float) -> bool:
-        return self.nav_status in FIXED or self.speed_m_s < stationary_kn * KN
+        """Stopped, or at anchor, moored or aground and not making more than twice that speed
+        (a status a ship under way forgot to change is no reason to ignore her motion)."""
+        if self.nav_status in FIXED and self.speed_m_s <= 2.0 * stationary_kn * KN:
+            return True
+        return self.speed_m_s < stationary_kn * KN
 
     @property
     def special(self) -> bool:
         """Not under command, restricted, constrained by her draught, fishing or sailing."""
         return self.nav_status in RULE_18
 
-    def sigma_m(self, dt_s: np.ndarray) -> np.ndarray:
-        """The track's position uncertainty ``dt_s`` ahead (conservative sigma)."""
-        return np.asarray(
-            [self.estimate.sigma_after_m(float(t)) for t in np.atleast_1d(dt_s)], dtype=float
+    def sigma_m(self, dt_s: np.ndarray | float) -> np.ndarray:
+        """The track's position uncertainty ``dt_s`` ahead: the conservative sigma (largest
+        eigenvalue) of ``P_pp + dt (P_pv + P_vp) + dt^2 P_vv``, for many times at once."""
+        e = self.estimate
+        dt = np.atleast_1d(np.asarray(dt_s, dtype=float))
+        cross = e.pos_vel_cov + e.pos_vel_cov.T
+        a, b, d = (
+            (e.position_cov[i, j] + dt * cross[i, j] + dt * dt * e.velocity_cov[i, j])
+            for i, j in ((0, 0), (0, 1), (1, 1))
         )
+        largest = 0.5 * (a + d) + np.sqrt(0.25 * (a - d) ** 2 + b * b)
+        return np.sqrt(np.maximum(largest, 0.0))
 
 
 def contact(

@@ -1,142 +1,212 @@
-"""Encounter classification (COLREGs rules 13-15, 17) from both relative bearings and speeds.
+"""The encounters in hand: for each ship that posed a risk of collision, the situation she put
+the own ship in, held (with hysteresis) from the moment the risk arose until she is past and
+clear, with what the own ship has done about her so far.
 
-``beta_t``: relative bearing of the target from the own ship (0 = dead ahead, clockwise);
-``beta_o``: relative bearing of the own ship from the target. Courses over ground are used, as
-AIS heading is often missing and drift makes heading a poor guide to where a ship goes.
-
-* head-on (rule 14): each sees the other within ``HEAD_ON_DEG`` (15 deg, the paper's Table II
-  cone) of dead ahead, i.e. reciprocal or nearly reciprocal courses;
-* overtaking (rule 13): the own ship comes up from more than 22.5 deg abaft the target's beam
-  (``beta_o`` in (112.5, 247.5)) and is faster;
-* being overtaken: the mirror case; the own ship is the stand-on vessel (rules 13, 17);
-* crossing, give way (rule 15): the target is on the own ship's starboard side
-  (``beta_t`` in (0, 112.5]);
-* crossing, stand on (rule 17): the target is on the port side (``beta_t`` in [247.5, 360)).
-
-The paper's Table II uses ``beta_t`` alone, which cannot tell overtaking from being overtaken,
-nor a slow ship ahead from one meeting us head-on; both modes use this classification, and
-``mode = "paper"`` maps it onto Table III.
+* Risk (rule 7): the ship closing and the passing distance (at the CPA, or at ``tcpa_s`` if the
+  CPA lies beyond it, so that slow closing counts as it gets near), narrowed by the track's
+  uncertainty at that time, below ``dcpa_m``; or closing within ``inner_range_m``; on the own
+  motion (a turn back into a risk is the safe-passing behaviour's to prevent).
+* The situation is classified on the settled own course (:class:`~autopilot.colregs.contact.
+  Motion`); one classified while the own course was not settled is classified again, once, when
+  it is; in doubt (rule 14(c)) a meeting is head-on.
+* Past and clear: the range opening beyond the safe distance with one ship abaft the other's
+  beam (the overtaking ship forward of the overtaken one's) and the way back to the path no
+  risk with her, for ``CLEAR_S`` on end; after it, a new encounter with the same ship needs a
+  passing distance inside :func:`reclear_m` for ``RECLEAR_S``.
 """
 
 from __future__ import annotations
 
-import enum
 import math
+from dataclasses import dataclass, field
 
-from autopilot.geometry import bearing, wrap_2pi
+from autopilot.colregs.contact import Contact, Motion
+from autopilot.colregs.cpa import Cpa, cpa
+from autopilot.colregs.situations import Situation, classify, forward_of_beam
+from autopilot.geometry import wrap_pi
+from usv_wire.scenario import Colav
 
-HEAD_ON_DEG = 15.0
-ABAFT_BEAM_DEG = 112.5
-
-
-class Situation(enum.Enum):
-    HEAD_ON = "head-on"
-    CROSSING_GIVE_WAY = "crossing-give-way"
-    CROSSING_STAND_ON = "crossing-stand-on"
-    OVERTAKING = "overtaking"
-    OVERTAKEN = "being-overtaken"
-    NONE = "none"
-
-    @property
-    def give_way(self) -> bool:
-        return self in (Situation.HEAD_ON, Situation.CROSSING_GIVE_WAY, Situation.OVERTAKING)
-
-    @property
-    def stand_on(self) -> bool:
-        return self in (Situation.CROSSING_STAND_ON, Situation.OVERTAKEN)
+CLEAR_S = 10.0
+EASE_RAD = math.radians(1.0)  # a smaller change than this of the alteration held is no easing
+SPEED_EASE_M_S = 0.05
+#: After a ship is past and clear, a new encounter with her begins only inside her safe
+#: distance for this long (hysteresis: the turn back to the path must not re-open it).
+RECLEAR_S = 120.0
+OPENING_M_S = 0.1  # slower relative motion than this is not opening
 
 
-def relative_bearings_deg(
+@dataclass
+class Encounter:
+    """One ship in hand. ``reference_rad`` is the own course when the risk arose: what "to
+    port", "the alteration" and "kept course" are measured from. What the own ship has done
+    about her so far: ``side`` (+1 starboard, -1 port, 0 not yet), ``made_s`` (when the
+    alteration first became substantial), the alteration and the speed she now holds
+    (``held_rad``, ``held_speed_m_s``) and when she last eased them (``eased_s``); a manoeuvre
+    holds, or goes further, and is eased only when the behaviour allows it. ``acting``: the
+    rule under which a stand-on ship has begun to act ("17(a)(ii)" or "17(b)"; empty while
+    she keeps her course), and she goes on acting until past and clear."""
+
+    mmsi: int
+    situation: Situation
+    started_s: float
+    reference_rad: float
+    reference_speed_m_s: float
+    provisional: bool
+    side: float = 0.0
+    made_s: float | None = None
+    held_rad: float = 0.0
+    held_speed_m_s: float = math.inf
+    eased_s: float = -math.inf
+    acting: str = ""
+    clear_since_s: float | None = None
+    notes: list[str] = field(default_factory=list)
+
+    def alteration_rad(self, course_rad: float) -> float:
+        return wrap_pi(course_rad - self.reference_rad)
+
+    def record(
+        self, t_s: float, course_rad: float, speed_m_s: float, min_alteration_rad: float
+    ) -> None:
+        """What the own ship now steers, as far as this encounter's manoeuvre goes."""
+        alteration = self.alteration_rad(course_rad)
+        if self.side == 0.0 and abs(alteration) >= min_alteration_rad - 1e-6:
+            self.side = math.copysign(1.0, alteration)
+            self.made_s = t_s
+        if self.side != 0.0:
+            made = self.side * alteration
+            if self.made_s == t_s:
+                self.held_rad = made
+            elif made < self.held_rad - EASE_RAD:
+                self.held_rad, self.eased_s = made, t_s
+            else:
+                self.held_rad = max(self.held_rad, made)
+        if speed_m_s > self.held_speed_m_s + SPEED_EASE_M_S:
+            self.eased_s = t_s
+        self.held_speed_m_s = speed_m_s
+
+    def may_ease(self, t_s: float, hold_s: float, review_s: float) -> bool:
+        """Rule 8(b): a manoeuvre is held long enough to be seen, and eased step by step."""
+        return (
+            self.made_s is not None
+            and t_s - self.made_s >= hold_s
+            and t_s - self.eased_s >= review_s
+        )
+
+
+def passing_m(
     own_ne: tuple[float, float],
-    own_course: float,
-    target_ne: tuple[float, float],
-    target_course: float,
-) -> tuple[float, float]:
-    """``(beta_t, beta_o)`` in degrees, [0, 360)."""
-    beta_t = math.degrees(wrap_2pi(bearing(own_ne, target_ne) - own_course))
-    beta_o = math.degrees(wrap_2pi(bearing(target_ne, own_ne) - target_course))
-    return beta_t % 360.0, beta_o % 360.0
+    own_v: tuple[float, float],
+    c: Contact,
+    horizon_s: float,
+    sigmas: float,
+) -> tuple[Cpa, float]:
+    """The CPA on a given own motion and the passing distance that rule 7 looks at: at the CPA
+    or at the horizon, narrowed by ``sigmas`` of the track's uncertainty then."""
+    now = cpa(own_ne, own_v, c.ne, c.velocity)
+    tau = min(max(now.tcpa_s, 0.0), horizon_s)
+    rn = c.ne[0] - own_ne[0] + (c.velocity[0] - own_v[0]) * tau
+    re = c.ne[1] - own_ne[1] + (c.velocity[1] - own_v[1]) * tau
+    return now, math.hypot(rn, re) - sigmas * float(c.sigma_m(tau)[0])
 
 
-def _ahead(beta_deg: float, cone_deg: float) -> bool:
-    return beta_deg <= cone_deg or beta_deg >= 360.0 - cone_deg
+def reclear_m(c: Contact, colav: Colav) -> float:
+    """The passing distance that re-opens an encounter with a ship just past and clear: halfway
+    between her safe distance and the risk distance (hysteresis that still keeps the way back
+    to the path outside the safe distance with room to spare)."""
+    return 0.5 * (c.safe_m + max(colav.risk.dcpa_m, c.safe_m))
 
 
-def _abaft(beta_deg: float) -> bool:
-    return ABAFT_BEAM_DEG < beta_deg < 360.0 - ABAFT_BEAM_DEG
+class EncounterBook:
+    def __init__(self, colav: Colav) -> None:
+        self.c = colav
+        self.active: dict[int, Encounter] = {}
+        self.cleared_s: dict[int, float] = {}
 
+    def recently_cleared(self, mmsi: int, t_s: float) -> bool:
+        return t_s - self.cleared_s.get(mmsi, -math.inf) < RECLEAR_S
 
-def classify(
-    own_ne: tuple[float, float],
-    own_course: float,
-    own_speed: float,
-    target_ne: tuple[float, float],
-    target_course: float,
-    target_speed: float,
-) -> Situation:
-    """The situation as it stands now (no memory; :class:`EncounterLatch` adds that)."""
-    beta_t, beta_o = relative_bearings_deg(own_ne, own_course, target_ne, target_course)
-    if _ahead(beta_t, HEAD_ON_DEG) and _ahead(beta_o, HEAD_ON_DEG):
-        return Situation.HEAD_ON
-    if _abaft(beta_o) and own_speed > target_speed:
-        return Situation.OVERTAKING
-    if _abaft(beta_t) and target_speed > own_speed:
-        return Situation.OVERTAKEN
-    if _abaft(beta_t) or _abaft(beta_o):
-        return Situation.NONE  # astern and not closing by speed: no crossing to resolve
-    if 0.0 < beta_t <= ABAFT_BEAM_DEG:
-        return Situation.CROSSING_GIVE_WAY
-    if beta_t >= 360.0 - ABAFT_BEAM_DEG:
-        return Situation.CROSSING_STAND_ON
-    # dead ahead (beta_t == 0) and crossing: the target's view decides who has whom to starboard
-    return Situation.CROSSING_GIVE_WAY if beta_o >= 180.0 else Situation.CROSSING_STAND_ON
+    def risky(
+        self,
+        own_ne: tuple[float, float],
+        own_v: tuple[float, float],
+        c: Contact,
+        strict: bool = False,
+    ) -> bool:
+        """Rule 7 on the given own motion; ``strict`` (a ship just past and clear): only inside
+        :func:`reclear_m`."""
+        r = self.c.risk
+        now, passing = passing_m(own_ne, own_v, c, r.tcpa_s, r.widen_by_sigma)
+        if not now.closing:
+            return False
+        if strict:
+            return passing < reclear_m(c, self.c)
+        return passing < r.dcpa_m or now.range_m < r.inner_range_m
 
+    def situation(self, c: Contact, motion: Motion) -> Situation:
+        e = self.c.encounters
+        return classify(c, motion.speed_m_s, e.head_on_deg + e.doubt_deg, e.stationary_kn)
 
-class EncounterLatch:
-    """Holds each target's situation from the moment risk appears until the encounter is over,
-    so the classification does not flicker as bearings swing during the manoeuvre.
-
-    Entry: collision risk. Exit (different on purpose): no risk any more, past the CPA
-    (TCPA < 0), range opening and range above ``clear_m``, and when overtaking (or overtaken)
-    the overtaking vessel forward of the other's beam; or the target out of ``drop_m`` range.
-    """
-
-    def __init__(self, clear_m: float, drop_m: float) -> None:
-        self.clear_m = clear_m
-        self.drop_m = drop_m
-        self.latched: dict[int, Situation] = {}
-        self.started_s: dict[int, float] = {}
+    def past_and_clear(
+        self,
+        e: Encounter,
+        c: Contact,
+        own_ne: tuple[float, float],
+        motion: Motion,
+        planned_v: tuple[float, float],
+    ) -> bool:
+        """The range opening beyond her safe distance, and past: one ship abaft the other's beam
+        (for an overtaking, the overtaker forward of the other's; or, drawn apart, the range
+        opening beyond twice the safe distance); and clear: the way back to the path (the
+        planned motion) is no risk with her."""
+        if self.risky(own_ne, planned_v, c):
+            return False
+        own_v = motion.velocity
+        relative = math.hypot(c.velocity[0] - own_v[0], c.velocity[1] - own_v[1])
+        opening = c.now.tcpa_s < 0.0 and relative > OPENING_M_S and c.range_m > c.safe_m
+        if e.situation in (Situation.OVERTAKING, Situation.OVERTAKEN):
+            ahead = c.beta_o_deg if e.situation is Situation.OVERTAKING else c.beta_t_deg
+            past = forward_of_beam(ahead) or c.range_m > 2.0 * c.safe_m
+        else:
+            past = not forward_of_beam(c.beta_t_deg) or not forward_of_beam(c.beta_o_deg)
+        return opening and past
 
     def update(
         self,
-        mmsi: int,
         t_s: float,
-        risk: bool,
-        situation: Situation,
-        tcpa_s: float,
-        range_m: float,
-        closing: bool,
-        beta_t_deg: float,
-        beta_o_deg: float,
-    ) -> Situation | None:
-        """The latched situation of ``mmsi`` after this observation, or None if not in one."""
-        current = self.latched.get(mmsi)
-        if current is None:
-            if risk and situation is not Situation.NONE:
-                self.latched[mmsi] = situation
-                self.started_s[mmsi] = t_s
-                return situation
-            return None
-        over = not risk and tcpa_s < 0.0 and not closing and range_m > self.clear_m
-        if current is Situation.OVERTAKING:  # and the own ship is past the target's beam
-            over = over and not _abaft(beta_o_deg) and (beta_o_deg < 90.0 or beta_o_deg > 270.0)
-        elif current is Situation.OVERTAKEN:  # and the overtaker is past ours
-            over = over and (beta_t_deg < 90.0 or beta_t_deg > 270.0)
-        if over or range_m > self.drop_m:
-            self.release(mmsi)
-            return None
-        return current
-
-    def release(self, mmsi: int) -> None:
-        self.latched.pop(mmsi, None)
-        self.started_s.pop(mmsi, None)
+        own_ne: tuple[float, float],
+        motion: Motion,
+        planned_v: tuple[float, float],
+        contacts: dict[int, Contact],
+    ) -> dict[int, Encounter]:
+        for mmsi in [m for m in self.active if m not in contacts]:
+            del self.active[mmsi]  # out of range or track deleted
+        for mmsi, c in contacts.items():
+            e = self.active.get(mmsi)
+            if e is None:
+                strict = self.recently_cleared(mmsi, t_s)
+                if self.risky(own_ne, motion.velocity, c, strict=strict):
+                    self.active[mmsi] = Encounter(
+                        mmsi,
+                        self.situation(c, motion),
+                        t_s,
+                        motion.course_rad,
+                        motion.speed_m_s,
+                        provisional=not motion.settled,
+                    )
+                continue
+            if e.provisional and motion.settled:
+                if not self.risky(own_ne, motion.velocity, c):
+                    del self.active[mmsi]  # no risk on the settled course after all
+                    continue
+                e.situation = self.situation(c, motion)
+                e.reference_rad, e.reference_speed_m_s = motion.course_rad, motion.speed_m_s
+                e.provisional = False
+                e.notes.append(f"classified again on the settled course at t={t_s:.0f} s")
+            if self.past_and_clear(e, c, own_ne, motion, planned_v):
+                e.clear_since_s = e.clear_since_s if e.clear_since_s is not None else t_s
+                if t_s - e.clear_since_s >= CLEAR_S:
+                    del self.active[mmsi]
+                    self.cleared_s[mmsi] = t_s
+            else:
+                e.clear_since_s = None
+        return self.active

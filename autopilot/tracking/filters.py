@@ -19,7 +19,7 @@ from __future__ import annotations
 import copy
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from filterpy.common import Q_discrete_white_noise
@@ -53,6 +53,10 @@ class Noise:
     paper_sigma_q: float = 0.1
 
 
+def _zeros2() -> np.ndarray:
+    return np.zeros((2, 2))
+
+
 @dataclass(frozen=True, slots=True)
 class Estimate:
     """Position, velocity and their covariance (north, east) at one time."""
@@ -62,6 +66,8 @@ class Estimate:
     vn_m_s: float
     ve_m_s: float
     position_cov: np.ndarray  # 2x2
+    velocity_cov: np.ndarray = field(default_factory=_zeros2)  # 2x2
+    pos_vel_cov: np.ndarray = field(default_factory=_zeros2)  # 2x2, E[dp dv^T]
 
     @property
     def sog_m_s(self) -> float:

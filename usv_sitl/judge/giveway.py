@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from usv_sitl.judge.context import Context
-from usv_sitl.judge.geometry import to_body
+from usv_sitl.judge.geometry import distance_after, to_body
 from usv_sitl.judge.situation import Situation
 from usv_sitl.judge.temporal import always, window
 from usv_sitl.judge.verdict import Check
@@ -177,7 +177,7 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
     """Rule 8(d): the action is held until the other is past and clear, or eased only so far as
     she is still passed at the safe distance. Wherever the alteration (or the speed reduction)
     has been taken back beyond the tolerance, the straight-line passing distance from there on
-    must stay outside the safe distance."""
+    (as rule 7 sees it, within the risk horizon) must stay outside the safe distance."""
     if not size.passed:
         return None
     j, m, e, p = ctx.judge, ctx.manoeuvre, ctx.episode, ctx.pair
@@ -200,8 +200,9 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
         what = "the speed reduction"
     if reached is None:
         return None
-    tcpa, dcpa = p.tcpa_s, p.dcpa_m
-    passing = np.where(tcpa > 0.0, dcpa, p.range_m)
+    # the passing distance as rule 7 sees it: at the CPA, or at the risk horizon if later
+    tau = np.clip(p.tcpa_s, 0.0, j.risk_tcpa_s)
+    passing = distance_after(*p.offset, *p.relative_velocity, tau)
     r = always(passing - e.safe_m, window(n, reached, until) & eased)
     if r is None:
         reason = f"{what} held until past and clear"

@@ -192,13 +192,15 @@ class Episode:
 
 def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarray:
     """Past (the range really opening, and one ship abaft the other's beam; for an overtaking,
-    the overtaker forward of the other's beam) and clear (beyond the safe distance)."""
+    the overtaker forward of the other's beam, or the two drawn apart beyond twice the safe
+    distance) and clear (beyond the safe distance)."""
     wn, we = pair.relative_velocity
     opening = (pair.tcpa_s < 0.0) & (np.hypot(wn, we) > OPENING_M_S) & (pair.range_m >= safe_m)
+    apart = pair.range_m >= 2.0 * safe_m  # an overtaking that has drawn apart is over
     if situation is Situation.OVERTAKING:
-        past = forward_of_beam(pair.bearing_of_subject_deg)
+        past = forward_of_beam(pair.bearing_of_subject_deg) | apart
     elif situation is Situation.OVERTAKEN:
-        past = forward_of_beam(pair.bearing_of_other_deg)
+        past = forward_of_beam(pair.bearing_of_other_deg) | apart
     elif situation is Situation.OBSTACLE:
         past = ~forward_of_beam(pair.bearing_of_other_deg)
     else:

@@ -1,0 +1,131 @@
+"""Keeping out of the way (rules 8, 16 and the rule of the situation), one class per rule:
+
+* :class:`HeadOn` (rule 14): alter to starboard, so as to pass port to port; a speed reduction
+  alone does not do;
+* :class:`CrossingGiveWay` (rule 15): alter to starboard or slow down, and do not cross ahead;
+* :class:`Overtaking` (rule 13): either side, or slow down;
+* :class:`KeepOutOfTheWay` (rule 18): of a ship not under command, restricted, constrained by
+  her draught, fishing or sailing; either side or slow down, not across her bow.
+
+Each vetoes, for its ships: an alteration to the wrong side of the course the own ship steered
+when the risk arose; while the risk on that course remains, any action short of substantial
+(``min_alteration_deg``, or ``speed_fraction`` of the planned speed where the rule allows a
+speed action); once a manoeuvre is made, taking it back before the ship is past and clear
+(by more than ``hold_tolerance_deg``, or speed back above what was taken off); crossing her
+course line less than her safe distance ahead of her where the rule forbids crossing ahead. All
+bind at the levels of the rules themselves and are dropped only under rule 2(b)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from autopilot.colregs.encounters import Encounter, passing_m
+from autopilot.colregs.situations import Situation
+from autopilot.geometry import velocity
+from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
+from usv_wire.scenario import GiveWayRule
+
+SIDE_TOLERANCE_RAD = math.radians(2.0)
+
+
+class GiveWay:
+    name = "give way"
+    situation: Situation
+    starboard_only: bool = False
+    speed_counts: bool = True
+    no_crossing_ahead: bool = False
+
+    def table(self, ctx: HelmContext) -> GiveWayRule:
+        raise NotImplementedError
+
+    def opinions(self, ctx: HelmContext) -> list[Opinion]:
+        return [
+            self._opinion(ctx, e)
+            for e in ctx.encounters.values()
+            if e.situation is self.situation and e.mmsi in ctx.contacts
+        ]
+
+    def still_at_risk(self, ctx: HelmContext, e: Encounter) -> bool:
+        """Would the risk still be there on the course and speed steered when it arose?"""
+        c = ctx.contacts[e.mmsi]
+        v = velocity(e.reference_rad, e.reference_speed_m_s)
+        r = ctx.colav.risk
+        now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma)
+        return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
+
+    def _opinion(self, ctx: HelmContext, e: Encounter) -> Opinion:
+        t, s = self.table(ctx), ctx.space
+        alteration = s.alteration_rad(e.reference_rad)
+        minimum, maximum = math.radians(t.min_alteration_deg), math.radians(t.max_alteration_deg)
+        planned = ctx.planned_speed_m_s
+        slow = s.speed_m_s <= t.speed_fraction * planned + 1e-6
+        veto = np.abs(alteration) > maximum
+        why = [f"rule {self.situation.rule} ({e.mmsi}, {self.situation.label})"]
+        side = 1.0 if self.starboard_only else e.side
+        if side != 0.0:  # never to the wrong side, nor back across the course steered at first risk
+            veto |= side * alteration < -SIDE_TOLERANCE_RAD
+        # once made, the manoeuvre is held, then eased step by step while the ship stays clear
+        clear = ctx.predictions[e.mmsi].passing_m >= max(ctx.colav.risk.dcpa_m, e_safe(ctx, e))
+        may_ease = clear & e.may_ease(ctx.t_s, t.hold_s, t.review_s)
+        if e.side != 0.0:
+            eased = e.side * alteration < e.held_rad - math.radians(t.hold_tolerance_deg)
+            veto |= eased & ~may_ease
+        if e.held_speed_m_s <= t.speed_fraction * planned + 1e-6:
+            veto |= (s.speed_m_s > e.held_speed_m_s + 0.05 * planned) & ~may_ease
+        if e.side == 0.0 and self.still_at_risk(ctx, e):
+            size = side * alteration if side != 0.0 else np.abs(alteration)
+            enough = size >= minimum - 1e-6
+            if self.speed_counts:
+                enough |= slow & (size >= -SIDE_TOLERANCE_RAD if side != 0.0 else True)
+            veto |= ~enough
+            why.append("a substantial action")
+        elif e.side != 0.0:
+            why.append("held until past and clear")
+        if self.no_crossing_ahead:
+            veto |= ctx.predictions[e.mmsi].crosses_ahead_m > -ctx.contacts[e.mmsi].safe_m
+        return Opinion(
+            f"rule {self.situation.rule} {e.mmsi}",
+            self.situation.rule,
+            veto=veto,
+            relax=DEPARTURE,
+            why=": ".join(why),
+        )
+
+
+def e_safe(ctx: HelmContext, e: Encounter) -> float:
+    return ctx.contacts[e.mmsi].safe_m
+
+
+class HeadOn(GiveWay):
+    situation = Situation.HEAD_ON
+    starboard_only = True
+    speed_counts = False
+
+    def table(self, ctx: HelmContext) -> GiveWayRule:
+        return ctx.colav.head_on
+
+
+class CrossingGiveWay(GiveWay):
+    situation = Situation.CROSSING_GIVE_WAY
+    starboard_only = True
+    no_crossing_ahead = True
+
+    def table(self, ctx: HelmContext) -> GiveWayRule:
+        return ctx.colav.crossing
+
+
+class Overtaking(GiveWay):
+    situation = Situation.OVERTAKING
+
+    def table(self, ctx: HelmContext) -> GiveWayRule:
+        return ctx.colav.overtaking
+
+
+class KeepOutOfTheWay(GiveWay):
+    situation = Situation.KEEP_OUT_OF_THE_WAY
+    no_crossing_ahead = True
+
+    def table(self, ctx: HelmContext) -> GiveWayRule:
+        return ctx.colav.keep_out_of_the_way

@@ -1,0 +1,293 @@
+"""The COLREGs helm: every tick, the behaviours give their opinions of every candidate course
+and speed; the helm keeps the candidates no binding veto forbids (going down the levels of
+rule 2(b) only when none is left), adds up the costs, picks the cheapest, and holds its choice
+unless another is clearly better. Then each encounter records what was chosen, which is what
+its behaviour holds the next choices to (a manoeuvre keeps its side and its size until the ship
+is past and clear)."""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+import numpy as np
+
+from autopilot.colregs.contact import Contact, Motion, OwnState, Target, contact
+from autopilot.colregs.encounters import Encounter, EncounterBook
+from autopilot.colregs.situations import Role, Situation
+from autopilot.geometry import wrap_pi
+from autopilot.guidance import LosGuidance, LosOutput
+from autopilot.helm.behaviours.base import Behaviour
+from autopilot.helm.behaviours.give_way import (
+    CrossingGiveWay,
+    HeadOn,
+    KeepOutOfTheWay,
+    Overtaking,
+)
+from autopilot.helm.behaviours.path import FollowPath
+from autopilot.helm.behaviours.safe_passing import SafePassing
+from autopilot.helm.behaviours.stand_on import StandOn
+from autopilot.helm.command import Command
+from autopilot.helm.opinion import LAST_RESORT, LEVEL_NAMES, HelmContext, Opinion
+from autopilot.helm.space import Space, predict
+from usv_wire.scenario import Colav
+
+SWITCH_COST = 0.05  # a new choice must be this much cheaper than holding the last one
+SETTLE_WINDOW_S = 10.0
+COG_HEADING_LIMIT_RAD = math.radians(20.0)
+
+
+def default_behaviours() -> list[Behaviour]:
+    return [
+        FollowPath(),
+        SafePassing(),
+        HeadOn(),
+        CrossingGiveWay(),
+        Overtaking(),
+        KeepOutOfTheWay(),
+        StandOn(),
+    ]
+
+
+class Helm:
+    mode = "colregs"
+
+    def __init__(
+        self,
+        colav: Colav,
+        path_ne: list[tuple[float, float]],
+        planned_speed_m_s: float,
+        behaviours: list[Behaviour] | None = None,
+    ) -> None:
+        self.c = colav
+        self.speed = planned_speed_m_s
+        self.guidance = LosGuidance.for_colav(path_ne, colav, planned_speed_m_s)
+        self.book = EncounterBook(colav)
+        self.behaviours = behaviours if behaviours is not None else default_behaviours()
+        self._headings: deque[tuple[float, float]] = deque()
+        self._previous: tuple[float, float] | None = None
+        self._manoeuvred = False
+
+    # -- what the helm looks at -------------------------------------------------------------
+
+    def motion(self, own: OwnState, los: LosOutput) -> Motion:
+        """Settled: near the planned speed, COG close to the heading, and the heading steady
+        over the last 10 s. Otherwise the course and speed being steered for (the last command,
+        or the path's) stand for the motion."""
+        e = self.c.encounters
+        self._headings.append((own.t_s, own.heading_rad))
+        while self._headings and self._headings[0][0] < own.t_s - SETTLE_WINDOW_S:
+            self._headings.popleft()
+        turned = max(abs(wrap_pi(h - own.heading_rad)) for _, h in self._headings)
+        settled = (
+            own.sog_m_s >= e.settled_speed_fraction * self.speed
+            and turned < math.radians(e.settled_turn_deg)
+            and abs(wrap_pi(own.cog_rad - own.heading_rad)) < COG_HEADING_LIMIT_RAD
+        )
+        if settled:
+            return Motion(own.cog_rad, own.sog_m_s, True)
+        course, speed = self._previous or (los.course_rad, self.speed)
+        return Motion(course, speed if speed > 0.0 else own.sog_m_s, False)
+
+    def contacts(
+        self, own: OwnState, motion: Motion, targets: dict[int, Target]
+    ) -> dict[int, Contact]:
+        sp, r = self.c.safe_passing, self.c.risk
+        out = {}
+        for mmsi, t in targets.items():
+            c = contact(own, motion, t, sp.distance_m, sp.ship_lengths, sp.default_length_m)
+            keep = 1.25 * r.detection_range_m if mmsi in self.book.active else r.detection_range_m
+            if c.range_m <= keep:
+                out[mmsi] = c
+        return out
+
+    # -- the tick -----------------------------------------------------------------------------
+
+    def tick(self, own: OwnState, targets: dict[int, Target]) -> Command:
+        los = self.guidance.update(own.ne)
+        if los.finished:
+            self._previous = None
+            return Command(
+                los.course_rad,
+                0.0,
+                "finished",
+                "last waypoint reached",
+                cross_track_m=los.cross_track_m,
+                finished=True,
+            )
+        motion = self.motion(own, los)
+        contacts = self.contacts(own, motion, targets)
+        planned_v = (self.speed * math.cos(los.course_rad), self.speed * math.sin(los.course_rad))
+        encounters = self.book.update(own.t_s, own.ne, motion, planned_v, contacts)
+        ctx = self.context(own, motion, los, contacts, encounters)
+        opinions = [o for b in self.behaviours for o in b.opinions(ctx)]
+        level, allowed = self.admissible(ctx, opinions)
+        cost = np.zeros(len(ctx.space))
+        for o in opinions:
+            if o.cost is not None and o.applies_from <= level:
+                cost = cost + o.cost
+        if level == LAST_RESORT:
+            worst = np.min([p.passing_m for p in ctx.predictions.values()], axis=0)
+            cost = -worst
+        choice = self.choose(ctx, cost, allowed)
+        course, speed = float(ctx.space.course_rad[choice]), float(ctx.space.speed_m_s[choice])
+        for e in encounters.values():
+            e.record(own.t_s, course, speed, math.radians(self.min_alteration_deg(e)))
+        self._previous = (course, speed)
+        return self.command(ctx, choice, level, opinions)
+
+    def context(
+        self,
+        own: OwnState,
+        motion: Motion,
+        los: LosOutput,
+        contacts: dict[int, Contact],
+        encounters: dict[int, Encounter],
+    ) -> HelmContext:
+        limit = los.speed_limit_m_s
+        path_speed = self.speed if limit is None else min(self.speed, limit)
+        extra = [(los.course_rad, path_speed), (own.heading_rad, path_speed)]
+        extra += [
+            (e.reference_rad, e.reference_speed_m_s)
+            for e in encounters.values()
+            if e.situation.role is Role.STAND_ON
+        ]
+        if self._previous is not None:
+            extra.append(self._previous)
+        space = Space.around(
+            own.ne,
+            own.heading_rad,
+            self.speed,
+            extra,
+            self.c.safe_passing.horizon_s,
+            self.c.risk.tcpa_s,
+            self.c.risk.widen_by_sigma,
+        )
+        predictions = {m: predict(space, c) for m, c in contacts.items()}
+        recent = frozenset(m for m in contacts if self.book.recently_cleared(m, own.t_s))
+        return HelmContext(
+            own.t_s,
+            own,
+            motion,
+            self.speed,
+            los,
+            space,
+            contacts,
+            predictions,
+            encounters,
+            recent,
+            self.c,
+        )
+
+    @staticmethod
+    def admissible(ctx: HelmContext, opinions: list[Opinion]) -> tuple[int, np.ndarray]:
+        """The first level (0: every rule) at which some candidate survives every binding veto."""
+        n = len(ctx.space)
+        for level in range(LAST_RESORT):
+            allowed = np.ones(n, dtype=bool)
+            for o in opinions:
+                if o.binds(level):
+                    assert o.veto is not None
+                    allowed &= ~o.veto
+            if allowed.any():
+                return level, allowed
+        return LAST_RESORT, np.ones(n, dtype=bool)
+
+    def choose(self, ctx: HelmContext, cost: np.ndarray, allowed: np.ndarray) -> int:
+        """The cheapest allowed candidate; the last choice if it is still allowed and not
+        clearly dearer (hysteresis: no command swings between two near-equal choices)."""
+        masked = np.where(allowed, cost, np.inf)
+        best = int(np.argmin(masked))
+        if self._previous is not None:
+            held = ctx.space.index_of(*self._previous)
+            if held is not None and allowed[held] and masked[held] <= masked[best] + SWITCH_COST:
+                return held
+        return best
+
+    def min_alteration_deg(self, e: Encounter) -> float:
+        tables = {
+            Situation.HEAD_ON: self.c.head_on,
+            Situation.CROSSING_GIVE_WAY: self.c.crossing,
+            Situation.OVERTAKING: self.c.overtaking,
+            Situation.KEEP_OUT_OF_THE_WAY: self.c.keep_out_of_the_way,
+        }
+        table = tables.get(e.situation)
+        return table.min_alteration_deg if table else self.c.stand_on.min_alteration_deg
+
+    # -- what the helm says -------------------------------------------------------------------
+
+    def command(
+        self, ctx: HelmContext, choice: int, level: int, opinions: list[Opinion]
+    ) -> Command:
+        course = float(ctx.space.course_rad[choice])
+        speed = float(ctx.space.speed_m_s[choice])
+        encounters = ctx.encounters
+        if not encounters:
+            back = self._manoeuvred
+            self._manoeuvred = False
+            behaviour = "resume" if back else "los"
+            reason = "past and clear: back to the path" if back else "no collision risk"
+            return Command(
+                course,
+                speed,
+                behaviour,
+                LEVEL_NAMES[level] + reason,
+                cross_track_m=ctx.los.cross_track_m,
+                units=("path", "safe passing"),
+                **self.describe(ctx, None),
+            )
+        self._manoeuvred = True
+        roles = {e.situation.role for e in encounters.values()}
+        acting = any(e.acting for e in encounters.values())
+        if acting:
+            behaviour = "stand-on-act"
+        elif Role.GIVE_WAY in roles:
+            behaviour = "give-way"
+        elif Role.STAND_ON in roles:
+            behaviour = "stand-on"
+        else:
+            behaviour = "keep-clear"
+        first = min(encounters.values(), key=lambda e: self.urgency(ctx, e))
+        turn = wrap_pi(course - first.reference_rad)
+        if behaviour != "stand-on":
+            side = "starboard" if turn > 0.03 else "port" if turn < -0.03 else "course kept"
+            behaviour = f"{behaviour}-{side}"
+        shaping = [o for o in opinions if o.unit.startswith("rule") and o.applies_from <= level]
+        rules = sorted({o.rule for o in shaping})
+        passing = min((float(p.passing_m[choice]) for p in ctx.predictions.values()), default=0.0)
+        reason = (
+            LEVEL_NAMES[level]
+            + "; ".join(dict.fromkeys(o.why for o in shaping))
+            + f"; {math.degrees(course) % 360:.0f} deg at {speed:.1f} m/s, passing {passing:.0f} m"
+        )
+        binding = [o for o in opinions if o.binds(level) or o.cost is not None]
+        return Command(
+            course,
+            speed,
+            behaviour,
+            reason,
+            cross_track_m=ctx.los.cross_track_m,
+            units=tuple(o.unit for o in binding),
+            rules=tuple(rules),
+            **self.describe(ctx, first),
+        )
+
+    @staticmethod
+    def urgency(ctx: HelmContext, e: Encounter) -> tuple[bool, float]:
+        c = ctx.contacts.get(e.mmsi)
+        if c is None:
+            return (True, math.inf)
+        return (c.now.tcpa_s < 0.0, abs(c.now.tcpa_s))
+
+    @staticmethod
+    def describe(ctx: HelmContext, e: Encounter | None) -> dict:
+        if e is None or e.mmsi not in ctx.contacts:
+            return {}
+        c = ctx.contacts[e.mmsi]
+        return {
+            "target_mmsi": e.mmsi,
+            "situation": e.situation.label,
+            "dcpa_m": c.now.dcpa_m,
+            "tcpa_s": c.now.tcpa_s,
+            "range_m": c.range_m,
+        }

@@ -1,0 +1,124 @@
+"""The helm's decision space: candidate courses (absolute, every ``STEP_DEG`` round the compass,
+plus the courses that matter now: the path's, the present heading, each manoeuvre's kept
+course) at a few speeds, with what each would do about each contact if steered from now on in
+a straight line (the USV turns at up to 15 deg/s, fast against encounters lasting minutes).
+
+Per contact and candidate: the passing distance within the horizon (at the CPA, or now if the
+range is opening), narrowed by the track's uncertainty then; and where the own ship would
+cross the contact's course line (ahead of her, or astern)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from autopilot.colregs.contact import Contact
+from autopilot.geometry import wrap_pi
+
+STEP_DEG = 5.0
+SPEED_FRACTIONS = (1.0, 0.75, 0.45, 0.25, 0.0)  # 0.0: stopped (rule 2(b) only)
+
+
+@dataclass(frozen=True)
+class Space:
+    course_rad: np.ndarray  # (n,)
+    speed_m_s: np.ndarray  # (n,)
+    own_ne: tuple[float, float]
+    heading_rad: float
+    horizon_s: float
+    risk_horizon_s: float
+    sigmas: float
+
+    @classmethod
+    def around(
+        cls,
+        own_ne: tuple[float, float],
+        heading_rad: float,
+        planned_speed_m_s: float,
+        extra: list[tuple[float, float]],
+        horizon_s: float,
+        risk_horizon_s: float,
+        sigmas: float,
+    ) -> Space:
+        courses = np.radians(np.arange(0.0, 360.0, STEP_DEG))
+        speeds = planned_speed_m_s * np.asarray(SPEED_FRACTIONS)
+        c, s = np.meshgrid(courses, speeds, indexing="ij")
+        course, speed = c.ravel(), s.ravel()
+        if extra:
+            ec, es = (np.asarray(x, dtype=float) for x in zip(*extra, strict=True))
+            course, speed = np.concatenate([course, ec]), np.concatenate([speed, es])
+        return cls(
+            course % (2 * np.pi), speed, own_ne, heading_rad, horizon_s, risk_horizon_s, sigmas
+        )
+
+    def __len__(self) -> int:
+        return len(self.course_rad)
+
+    @cached_property
+    def velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.speed_m_s * np.cos(self.course_rad), self.speed_m_s * np.sin(self.course_rad)
+
+    def turn_rad(self) -> np.ndarray:
+        """Each candidate's turn from the present heading, signed (+ starboard)."""
+        return wrap_pi_array(self.course_rad - self.heading_rad)
+
+    def alteration_rad(self, reference_rad: float) -> np.ndarray:
+        return wrap_pi_array(self.course_rad - reference_rad)
+
+    def index_of(self, course_rad: float, speed_m_s: float) -> int | None:
+        hit = np.nonzero(
+            (np.abs(wrap_pi_array(self.course_rad - course_rad)) < 1e-6)
+            & (np.abs(self.speed_m_s - speed_m_s) < 1e-6)
+        )[0]
+        return int(hit[0]) if len(hit) else None
+
+
+def wrap_pi_array(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """What each candidate does about one contact."""
+
+    passing_m: np.ndarray  # within the safe-passing horizon, narrowed by the track's uncertainty
+    risk_passing_m: np.ndarray  # the same within the risk horizon (rule 7, as the encounters)
+    tcpa_s: np.ndarray
+    crosses_ahead_m: np.ndarray  # how far ahead of her the own ship crosses her course line
+    #                             (negative: astern; -inf: never within the horizon)
+
+
+def predict(space: Space, c: Contact) -> Prediction:
+    vn, ve = space.velocity
+    rn, re = c.ne[0] - space.own_ne[0], c.ne[1] - space.own_ne[1]
+    wn, we = c.velocity[0] - vn, c.velocity[1] - ve
+    w2 = wn * wn + we * we
+    moving = w2 > 1e-9
+    tcpa = np.where(moving, -(rn * wn + re * we) / np.where(moving, w2, 1.0), 0.0)
+
+    def narrowed(horizon_s: float) -> np.ndarray:
+        tau = np.clip(tcpa, 0.0, horizon_s)
+        distance = np.hypot(rn + wn * tau, re + we * tau)
+        return distance - space.sigmas * c.sigma_m(tau)
+
+    passing = narrowed(space.horizon_s)
+    risk_passing = narrowed(space.risk_horizon_s)
+    # the own ship's place in the contact's frame: p = own - contact, moving at -w
+    h = c.course_rad
+    hn, he = np.cos(h), np.sin(h)
+    pn, pe = -rn, -re
+    lateral0 = -pn * he + pe * hn  # to her starboard (+)
+    lateral_rate = wn * he - we * hn
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_cross = np.where(np.abs(lateral_rate) > 1e-9, -lateral0 / lateral_rate, -1.0)
+    crossing = (t_cross > 0.0) & (t_cross <= space.horizon_s)
+    along = (pn - wn * t_cross) * hn + (pe - we * t_cross) * he
+    ahead = np.where(crossing, along, -np.inf)
+    if c.speed_m_s < 0.25:  # a ship barely moving has no course line to speak of
+        ahead = np.full(len(space), -np.inf)
+    return Prediction(passing, risk_passing, tcpa, ahead)
+
+
+__all__ = ["SPEED_FRACTIONS", "Prediction", "Space", "predict", "wrap_pi", "wrap_pi_array"]
