@@ -26,18 +26,26 @@ def test_paper_predict_is_a_p_at_plus_q():
     np.testing.assert_allclose(f.kf.P, a @ p0 @ a.T + q)
 
 
-def test_paper_update_gain_is_eq_5():
+@pytest.mark.parametrize(
+    ("heading", "cog", "sigma"),
+    [(0.1, None, NOISE.heading_rad), (None, 0.1, NOISE.cog_rad)],
+    ids=["heading", "cog-when-no-heading"],
+)
+def test_paper_update_gain_is_eq_5(heading, cog, sigma):
+    """Eq. 14's R with each sensor's own variance: 25 m^2 on x and y, the heading's (or the
+    COG's, when the report has no heading) on psi, not 25 rad^2."""
     f = PaperCV(Measurement(0.0, 0.0, 0.0, 3.0, 0.0, 0.0), NOISE)
     f.predict(10.0)
     p = f.kf.P.copy()
     x = f.kf.x.copy()
     h = np.array([[1.0, 0, 0, 0, 0], [0, 0, 1.0, 0, 0], [0, 0, 0, 0, 1.0]])
-    r = np.eye(3) * 25.0
+    r = np.diag([25.0, 25.0, sigma**2])
     k = p @ h.T @ np.linalg.inv(h @ p @ h.T + r)
     z = np.array([33.0, 4.0, 0.1])
-    f.update(Measurement(10.0, 33.0, 4.0, None, None, 0.1))
+    f.update(Measurement(10.0, 33.0, 4.0, 3.0 if cog is not None else None, cog, heading))
     np.testing.assert_allclose(f.kf.x, x + k @ (z - h @ x))
     np.testing.assert_allclose(f.kf.P, (np.eye(5) - k @ h) @ p, atol=1e-9)
+    assert sigma < math.radians(3.0)  # the defect: sqrt(25) = 5 rad on the heading
 
 
 def straight(t: float, v=(3.0, 4.0)) -> Measurement:

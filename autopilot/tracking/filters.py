@@ -2,9 +2,11 @@
 
 Paper (eq. 7-14): state ``[x, u, y, v, psi]`` (north, north speed, east, east speed, heading),
 ``A`` of eq. 9, ``Q = diag(dt^2/2, dt, dt^2/2, dt, dt) sigma_Q^2`` (eq. 11), ``H`` observing
-``(x, y, psi)`` (eq. 13), ``R = sigma_R^2 I`` (eq. 14). The paper gives no values; we use
-``sigma_Q = 0.1`` and ``sigma_R`` = the AIS position sigma. SOG and COG are not used: the paper's
-filter learns velocity from successive positions (we start it from the first report's SOG/COG).
+``(x, y, psi)`` (eq. 13), ``R`` of eq. 14 with each sensor's own sigma: position on ``x, y``,
+heading (COG when the report has no heading) on ``psi`` (one sigma for all three would give the
+heading a variance of 25 rad^2). The paper gives no values; we use ``sigma_Q = 0.1``. SOG and
+COG are not used: the paper's filter learns velocity from successive positions (we start it from
+the first report's SOG/COG).
 
 Default (beyond the paper): an IMM (filterpy ``IMMEstimator``) of three models on the state
 ``[x, vx, y, vy]``: constant velocity, and coordinated turns at +-``TURN_RATE_DEG_S`` to starboard
@@ -49,6 +51,7 @@ class Noise:
     position_m: float = 5.0
     sog_m_s: float = 0.1
     cog_rad: float = math.radians(2.0)
+    heading_rad: float = math.radians(2.0)  # the reported heading, for the paper's filter
     accel_m_s2: float = 0.05  # white-acceleration intensity of the CV and CT models
     paper_sigma_q: float = 0.1
 
@@ -92,7 +95,7 @@ class PaperCV:
         kf.x = np.array([m.north_m, vn, m.east_m, ve, heading])
         kf.P = np.diag([noise.position_m**2, 4.0, noise.position_m**2, 4.0, 0.1])
         kf.H = np.array([[1.0, 0, 0, 0, 0], [0, 0, 1.0, 0, 0], [0, 0, 0, 0, 1.0]])
-        kf.R = np.eye(3) * noise.position_m**2
+        kf.R = np.diag([noise.position_m**2, noise.position_m**2, noise.heading_rad**2])
         self.kf = kf
 
     @staticmethod
@@ -108,11 +111,15 @@ class PaperCV:
         self.kf.predict(F=self.transition(dt), Q=self.process_noise(dt))
 
     def update(self, m: Measurement) -> None:
-        heading = m.heading_rad if m.heading_rad is not None else m.cog_rad
+        n = self.noise
+        heading, sigma = m.heading_rad, n.heading_rad
         if heading is None:
-            heading = float(self.kf.x[4])
+            heading, sigma = m.cog_rad, n.cog_rad
+        if heading is None:  # nothing on the heading: keep the shapes, learn nothing
+            heading, sigma = float(self.kf.x[4]), 1e3
         heading = float(self.kf.x[4]) + wrap_pi(heading - float(self.kf.x[4]))
-        self.kf.update(np.array([m.north_m, m.east_m, heading]))
+        r = np.diag([n.position_m**2, n.position_m**2, sigma**2])
+        self.kf.update(np.array([m.north_m, m.east_m, heading]), R=r)
 
     def estimate(self) -> Estimate:
         x, p = self.kf.x, self.kf.P
