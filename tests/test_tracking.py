@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
@@ -129,3 +130,39 @@ def test_silent_tracks_are_deleted_but_a_ship_at_anchor_is_kept():
     assert 8 in tracker.tracks and 9 not in tracker.tracks
     tracker.step(180.0 * 7 + SILENCE_S + 1.0)
     assert not tracker.tracks
+
+
+# -- duplicates ------------------------------------------------------------------------------
+
+
+def test_a_report_heard_twice_is_applied_once_counted_and_logged_once(caplog):
+    """The same report twice (both AIS channels, two receivers) is one measurement: a filter
+    updated with it twice would be twice as sure as it should be."""
+    twice, once = Tracker(1), Tracker(1)
+    reports = [straight(10.0 * k) for k in range(6)]
+    outcomes = []
+    with caplog.at_level(logging.INFO, logger="autopilot.tracking.tracker"):
+        for m in reports:
+            once.update(7, m)
+            twice.update(7, m)
+            outcomes.append(twice.update(7, m))
+    assert outcomes == ["duplicate"] * 6
+    assert twice.counters["duplicate"] == 6
+    assert twice.counters["updated"] == once.counters["updated"] == 5
+    assert twice.tracks[7].reports == once.tracks[7].reports == 6
+    logged = [r for r in caplog.records if "dropped" in r.getMessage()]
+    assert len(logged) == 1
+    a, b = twice.tracks[7].estimate(), once.tracks[7].estimate()
+    np.testing.assert_allclose(a.position_cov, b.position_cov)
+    assert (a.north_m, a.east_m) == (b.north_m, b.east_m)
+
+
+def test_a_gated_report_heard_twice_does_not_hasten_the_reinitiation():
+    tracker = Tracker(1)
+    for k in range(5):
+        tracker.update(7, straight(10.0 * k))
+    jump = Measurement(50.0, 9000.0, 9000.0, 3.0, 0.0, None)
+    assert tracker.update(7, jump) == "gated"
+    assert tracker.update(7, jump) == "duplicate"
+    assert tracker.update(7, Measurement(60.0, 9030.0, 9000.0, 3.0, 0.0, None)) == "gated"
+    assert tracker.counters["gated"] == 2

@@ -5,6 +5,10 @@ predicts all tracks to the tick's time and deletes the silent ones. Time comes f
 * Late reports (older than the track's time but not than its last report) are applied by going
   back to the filter as it was at its last report; reports older than that are counted and
   dropped (``out_of_order``).
+* Duplicates: a report less than ``DUPLICATE_S`` after the track's last report is the same
+  transmission heard again (both AIS channels, a second receiver, a repeated line) and is
+  dropped (``duplicate``, logged once): updating with it would count one measurement twice and
+  make the track overconfident. No AIS station reports more often than every 2 s.
 * Gating: a report is physically impossible, and dropped (``gated``), when it implies a speed
   over ``MAX_SPEED_M_S`` from the last accepted report, or lies further from the prediction than
   ``100 m + 4 sigma + a_max dt^2 / 2``. Three gated reports in a row that agree with each other
@@ -35,6 +39,7 @@ SILENCE_S = 400.0
 MAX_SPEED_M_S = 30.0  # 58 kn: faster than any ship in the scenarios, slower than a spoofed jump
 MAX_ACCEL_M_S2 = 0.1
 REINITIATE_AFTER = 3
+DUPLICATE_S = 0.5
 
 
 @dataclass
@@ -98,6 +103,8 @@ class Tracker:
         if m.t_s < track.last_report_s:
             self.counters["out_of_order"] += 1
             return "out_of_order"
+        if m.t_s - track.last_report_s < DUPLICATE_S:
+            return self._duplicate(track)
         if m.t_s < track.t_s:  # late: go back to the filter at its last report
             track.filter = snapshot(track.at_last_report)
             track.t_s = track.last_report_s
@@ -114,11 +121,23 @@ class Tracker:
         self.counters["updated"] += 1
         return "updated"
 
+    def _duplicate(self, track: Track) -> str:
+        self.counters["duplicate"] += 1
+        if self.counters["duplicate"] == 1:
+            log.info(
+                "report of %d dropped: the same time as its last one (heard twice?); "
+                "further duplicates are only counted",
+                track.mmsi,
+            )
+        return "duplicate"
+
     def _gate(self, track: Track, m: Measurement) -> str:
+        previous = track.gated[-1] if track.gated else None
+        if previous is not None and m.t_s - previous.t_s < DUPLICATE_S:
+            return self._duplicate(track)  # counting it twice would hasten a reinitiation
         self.counters["gated"] += 1
         if self.counters["gated"] == 1:
             log.warning("report of %d gated out: impossible jump", track.mmsi)
-        previous = track.gated[-1] if track.gated else None
         track.gated.append(m)
         consistent = previous is not None and (
             math.hypot(m.north_m - previous.north_m, m.east_m - previous.east_m)
