@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.tracking.filters import Measurement, Noise, PaperCV
+from autopilot.tracking.filters import Estimate, Measurement, Noise, PaperCV
 from autopilot.tracking.tracker import SILENCE_S, Tracker
 
 NOISE = Noise(position_m=5.0, paper_sigma_q=0.1)
@@ -166,3 +166,39 @@ def test_a_gated_report_heard_twice_does_not_hasten_the_reinitiation():
     assert tracker.update(7, jump) == "duplicate"
     assert tracker.update(7, Measurement(60.0, 9030.0, 9000.0, 3.0, 0.0, None)) == "gated"
     assert tracker.counters["gated"] == 2
+
+
+# -- uncertainty after a time ---------------------------------------------------------------
+
+
+def test_sigma_after_is_the_sigma_of_the_position_carried_on_at_constant_velocity():
+    """P(dt) = P_pp + dt (P_pv + P_vp) + dt^2 P_vv; at dt = 10 s this one is [[5, 2], [2, 2]],
+    eigenvalues 6 and 1 (trace 7, determinant 6), so the conservative sigma is sqrt(6)."""
+    est = Estimate(
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        np.eye(2),
+        velocity_cov=np.array([[0.02, 0.01], [0.01, 0.01]]),
+        pos_vel_cov=np.array([[0.1, 0.05], [0.05, 0.0]]),
+    )
+    assert est.sigma_after_m(10.0) == pytest.approx(math.sqrt(6.0))
+    assert est.sigma_after_m(0.0) == pytest.approx(est.pos_sigma_m) == pytest.approx(1.0)
+    np.testing.assert_allclose(est.position_cov_after(10.0), [[5.0, 2.0], [2.0, 2.0]])
+    by_hand = Estimate(0.0, 0.0, 1.0, 0.0, np.eye(2) * 4.0)  # velocity taken as exact
+    assert by_hand.sigma_after_m(300.0) == pytest.approx(2.0)
+
+
+def test_a_track_carries_its_velocity_uncertainty_into_sigma_after():
+    """With no process noise the paper's prediction is A P A^T, exactly the constant-velocity
+    extrapolation sigma_after_m computes from the estimate's covariance blocks."""
+    tracker = Tracker(1, "cv-paper", Noise(paper_sigma_q=0.0))
+    for k in range(4):
+        tracker.update(7, straight(10.0 * k))
+    now = tracker.tracks[7].estimate()
+    assert now.velocity_cov[0, 0] > 0.0 and now.pos_vel_cov[0, 0] > 0.0
+    f = tracker.tracks[7].filter
+    f.predict(120.0)
+    assert now.sigma_after_m(120.0) == pytest.approx(f.estimate().pos_sigma_m, rel=1e-9)
+    assert now.sigma_after_m(120.0) > 2.0 * now.pos_sigma_m

@@ -21,7 +21,7 @@ from __future__ import annotations
 import copy
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from filterpy.common import Q_discrete_white_noise
@@ -56,15 +56,24 @@ class Noise:
     paper_sigma_q: float = 0.1
 
 
+def _zeros2() -> np.ndarray:
+    return np.zeros((2, 2))
+
+
 @dataclass(frozen=True, slots=True)
 class Estimate:
-    """Position, velocity and their covariance (north, east) at one time."""
+    """Position, velocity and their covariance (north, east) at one time.
+
+    ``velocity_cov`` and ``pos_vel_cov`` (rows position, columns velocity) default to zero, as
+    for an estimate built by hand with a known velocity."""
 
     north_m: float
     east_m: float
     vn_m_s: float
     ve_m_s: float
     position_cov: np.ndarray  # 2x2
+    velocity_cov: np.ndarray = field(default_factory=_zeros2)  # 2x2
+    pos_vel_cov: np.ndarray = field(default_factory=_zeros2)  # 2x2, E[dp dv^T]
 
     @property
     def sog_m_s(self) -> float:
@@ -77,9 +86,41 @@ class Estimate:
     @property
     def pos_sigma_m(self) -> float:
         """Square root of the largest eigenvalue of the position covariance (conservative)."""
-        (a, b), (_, d) = self.position_cov.tolist()
-        largest = 0.5 * (a + d) + math.sqrt(0.25 * (a - d) ** 2 + b * b)
-        return math.sqrt(max(largest, 0.0))
+        return _largest_sigma(self.position_cov)
+
+    def position_cov_after(self, dt_s: float) -> np.ndarray:
+        """Covariance of the position extrapolated ``dt_s`` ahead at the estimated velocity,
+        ``p + v dt``: ``P_pp + dt (P_pv + P_vp) + dt^2 P_vv`` (what a CPA computed from this
+        estimate is uncertain by, without the target's future manoeuvres)."""
+        cross = self.pos_vel_cov + self.pos_vel_cov.T
+        return self.position_cov + dt_s * cross + dt_s * dt_s * self.velocity_cov
+
+    def sigma_after_m(self, dt_s: float) -> float:
+        """Conservative sigma (largest eigenvalue) of the position extrapolated ``dt_s`` ahead:
+        the planner widens DCPA by it at ``dt_s = TCPA``, since a velocity error grows into a
+        position error with time."""
+        return _largest_sigma(self.position_cov_after(dt_s))
+
+
+def _largest_sigma(cov: np.ndarray) -> float:
+    (a, b), (c, d) = cov.tolist()
+    b = 0.5 * (b + c)
+    largest = 0.5 * (a + d) + math.sqrt(0.25 * (a - d) ** 2 + b * b)
+    return math.sqrt(max(largest, 0.0))
+
+
+def _estimate(x: np.ndarray, p: np.ndarray) -> Estimate:
+    """From a state whose first four entries are ``[north, vn, east, ve]``: the position is at
+    the even indices, the velocity at the odd ones (copies: filterpy updates ``P`` in place)."""
+    return Estimate(
+        float(x[0]),
+        float(x[2]),
+        float(x[1]),
+        float(x[3]),
+        p[0:4:2, 0:4:2].copy(),
+        p[1:4:2, 1:4:2].copy(),
+        p[0:4:2, 1:4:2].copy(),
+    )
 
 
 class PaperCV:
@@ -122,9 +163,7 @@ class PaperCV:
         self.kf.update(np.array([m.north_m, m.east_m, heading]), R=r)
 
     def estimate(self) -> Estimate:
-        x, p = self.kf.x, self.kf.P
-        cov = np.array([[p[0, 0], p[0, 2]], [p[2, 0], p[2, 2]]])
-        return Estimate(float(x[0]), float(x[2]), float(x[1]), float(x[3]), cov)
+        return _estimate(self.kf.x, self.kf.P)
 
 
 def ct_transition(omega: float, dt: float) -> np.ndarray:
@@ -202,9 +241,7 @@ class ManoeuvringIMM:
         self.imm.update(np.array([m.north_m, vn, m.east_m, ve]))
 
     def estimate(self) -> Estimate:
-        x, p = self.imm.x, self.imm.P
-        cov = np.array([[p[0, 0], p[0, 2]], [p[2, 0], p[2, 2]]])
-        return Estimate(float(x[0]), float(x[2]), float(x[1]), float(x[3]), cov)
+        return _estimate(self.imm.x, self.imm.P)
 
     @property
     def mode_probabilities(self) -> np.ndarray:
