@@ -7,8 +7,20 @@ import math
 
 import numpy as np
 import pytest
+from scipy.linalg import expm
 
-from autopilot.tracking.filters import Estimate, Measurement, Noise, PaperCV
+from autopilot.tracking.filters import (
+    TURN_RATE_DEG_S,
+    Estimate,
+    ManoeuvringIMM,
+    Measurement,
+    Noise,
+    PaperCV,
+    ct_process_noise,
+    ct_transition,
+    markov,
+    mode_generator,
+)
 from autopilot.tracking.tracker import SILENCE_S, Tracker
 
 NOISE = Noise(position_m=5.0, paper_sigma_q=0.1)
@@ -202,3 +214,161 @@ def test_a_track_carries_its_velocity_uncertainty_into_sigma_after():
     f.predict(120.0)
     assert now.sigma_after_m(120.0) == pytest.approx(f.estimate().pos_sigma_m, rel=1e-9)
     assert now.sigma_after_m(120.0) > 2.0 * now.pos_sigma_m
+
+
+# -- prediction: once from the last report, whatever the planner's rate ---------------------
+
+
+def van_loan(a: np.ndarray, gqg: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discretisation of ``x' = A x + w``, ``E[w w^T] = GQG^T delta`` (Van Loan 1978)."""
+    n = a.shape[0]
+    m = np.zeros((2 * n, 2 * n))
+    m[:n, :n] = -a
+    m[:n, n:] = gqg
+    m[n:, n:] = a.T
+    e = expm(m * dt)
+    phi = e[n:, n:].T
+    return phi, phi @ e[:n, n:]
+
+
+def continuous_models(noise: Noise) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(A, G Q G^T) of CV, CT+ and CT- on [x, vx, y, vy], written from their definitions: a turn
+    rotates the velocity at omega (to starboard: north speed into east speed)."""
+    w = math.radians(TURN_RATE_DEG_S)
+    q = noise.accel_m_s2**2
+    out = []
+    for omega in (0.0, w, -w):
+        a = np.zeros((4, 4))
+        a[0, 1] = a[2, 3] = 1.0
+        a[1, 3], a[3, 1] = -omega, omega
+        out.append((a, np.diag([0.0, q, 0.0, q])))
+    return out
+
+
+@pytest.mark.parametrize("dt", [0.01, 0.25, 10.0, 180.0])
+def test_imm_models_are_the_exact_discretisation_of_their_continuous_models(dt):
+    noise = Noise()
+    f = ManoeuvringIMM(straight(0.0), noise)
+    fs, qs, m = f.matrices(dt)
+    for j, (a, gqg) in enumerate(continuous_models(noise)):
+        phi, q = van_loan(a, gqg, dt)
+        np.testing.assert_allclose(fs[j], phi, atol=1e-9, err_msg=f"F of model {j}")
+        np.testing.assert_allclose(qs[j], q, rtol=1e-6, atol=1e-9, err_msg=f"Q of model {j}")
+    for j, omega in enumerate(f.omegas):  # the readable writing and the fast one agree
+        np.testing.assert_allclose(fs[j], ct_transition(omega, dt), atol=1e-12)
+        np.testing.assert_allclose(qs[j], ct_process_noise(omega, dt, noise.accel_m_s2**2))
+    np.testing.assert_allclose(m, expm(mode_generator() * dt), atol=1e-12)
+
+
+def test_the_markov_matrix_of_an_interval_is_that_of_its_parts_chained():
+    g = mode_generator()
+    np.testing.assert_allclose(g.sum(axis=1), 0.0, atol=1e-15)
+    # leaving CV every 10 min (to either turn), a turn after 40 s
+    assert -g[0, 0] == pytest.approx(1.0 / 600.0)
+    assert -g[1, 1] == pytest.approx(1.0 / 40.0)
+    np.testing.assert_allclose(markov(10.0), np.linalg.matrix_power(markov(0.25), 40))
+    np.testing.assert_allclose(markov(180.0).sum(axis=1), 1.0)
+
+
+def manoeuvring_reports() -> list[Measurement]:
+    """Straight at 5 m/s for 60 s, then a turn at 0.6 deg/s, reports every 10 s, noisy."""
+    rng = np.random.default_rng(4)
+    out = []
+    for k in range(15):
+        t = 10.0 * k
+        m = straight(t, (5.0, 0.0)) if t <= 60.0 else turning(t - 60.0)
+        north = m.north_m + (300.0 if t > 60.0 else 0.0)
+        out.append(
+            Measurement(
+                t,
+                north + rng.normal(0.0, 5.0),
+                m.east_m + rng.normal(0.0, 5.0),
+                m.sog_m_s,
+                m.cog_rad,
+                None,
+            )
+        )
+    return out
+
+
+@pytest.mark.parametrize("kind", ["imm", "cv-paper"])
+def test_prediction_does_not_depend_on_how_often_the_planner_asks(kind):
+    """A planner at 4 Hz and one that only looks when it needs to see the same tracks: the
+    prediction over an interval is one prediction (one IMM mixing), not 40 in a row."""
+    often, once = Tracker(1, kind), Tracker(1, kind)
+    reports = manoeuvring_reports()
+    t = 0.0
+    for m in reports:
+        while t + 0.25 < m.t_s:
+            t += 0.25
+            often.step(t)
+            often.tracks.get(7) and often.tracks[7].estimate()  # the planner looks
+        often.update(7, m)
+        once.update(7, m)
+    for t_query in (reports[-1].t_s + 10.0, reports[-1].t_s + 180.0):
+        while t + 0.25 <= t_query:
+            t += 0.25
+            often.step(t)
+            often.tracks[7].estimate()
+        once.step(t_query)
+        a, b = often.tracks[7].estimate(), once.tracks[7].estimate()
+        np.testing.assert_allclose(
+            [a.north_m, a.east_m, a.vn_m_s, a.ve_m_s], [b.north_m, b.east_m, b.vn_m_s, b.ve_m_s]
+        )
+        np.testing.assert_allclose(a.position_cov, b.position_cov)
+        np.testing.assert_allclose(a.velocity_cov, b.velocity_cov)
+
+
+def test_imm_prediction_is_one_mixing_with_the_markov_matrix_of_the_whole_interval():
+    """The IMM's prediction from its last update over dt (Bar-Shalom, Li, Kirubarajan 2001,
+    11.6.6), written out here with the Markov matrix expm(G dt) and each model's exact
+    discretisation by Van Loan, against the track a 4 Hz planner sees at that time."""
+    noise = Noise()
+    tracker = Tracker(1, "imm", noise)
+    for m in manoeuvring_reports()[:10]:
+        tracker.update(7, m)
+    track = tracker.tracks[7]
+    imm = track.filter.imm
+    mu = np.array(imm.mu)
+    xs = [kf.x.copy() for kf in imm.filters]
+    ps = [kf.P.copy() for kf in imm.filters]
+    dt = 75.0
+    for k in range(1, 301):
+        tracker.step(track.last_report_s + dt * k / 300.0)
+        track.estimate()
+    est = track.estimate()
+
+    m = expm(mode_generator() * dt)
+    models = range(len(mu))
+    cbar = [sum(m[i, j] * mu[i] for i in models) for j in models]
+    x_pred, p_pred = [], []
+    for j, (a, gqg) in enumerate(continuous_models(noise)):
+        w = [m[i, j] * mu[i] / cbar[j] for i in models]
+        x0 = sum(w[i] * xs[i] for i in models)
+        p0 = sum(w[i] * (ps[i] + np.outer(xs[i] - x0, xs[i] - x0)) for i in models)
+        phi, q = van_loan(a, gqg, dt)
+        x_pred.append(phi @ x0)
+        p_pred.append(phi @ p0 @ phi.T + q)
+    x = sum(cbar[j] * x_pred[j] for j in models)
+    p = sum(cbar[j] * (p_pred[j] + np.outer(x_pred[j] - x, x_pred[j] - x)) for j in models)
+
+    np.testing.assert_allclose([est.north_m, est.vn_m_s, est.east_m, est.ve_m_s], x, rtol=1e-7)
+    np.testing.assert_allclose(est.position_cov, p[0:4:2, 0:4:2], rtol=1e-6)
+    np.testing.assert_allclose(est.velocity_cov, p[1:4:2, 1:4:2], rtol=1e-6, atol=1e-12)
+    np.testing.assert_allclose(est.pos_vel_cov, p[0:4:2, 1:4:2], rtol=1e-6, atol=1e-9)
+
+
+def test_the_prediction_a_report_is_applied_to_is_the_one_the_planner_saw():
+    """Before an update the filter is predicted through filterpy (mixing recomputed for the
+    interval's Markov matrix); its models, weighted by the predicted mode probabilities, are
+    the estimate the planner was given for that time."""
+    tracker = Tracker(1, "imm")
+    reports = manoeuvring_reports()
+    for m in reports[:8]:
+        tracker.update(7, m)
+    track = tracker.tracks[7]
+    seen = track.predicted(reports[8].t_s)
+    imm = track.filter.imm
+    track.filter.predict(reports[8].t_s - track.last_report_s)
+    x = imm.cbar @ np.array([kf.x for kf in imm.filters])
+    np.testing.assert_allclose(x, [seen.north_m, seen.vn_m_s, seen.east_m, seen.ve_m_s])

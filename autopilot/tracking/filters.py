@@ -1,37 +1,50 @@
 """Track filters, both on filterpy: the paper's constant-velocity KF, and the default IMM.
 
+Both keep their state as at the last report. ``predict(dt)`` + ``update(m)`` apply a report;
+``predicted(dt)`` gives the estimate ``dt`` after the last report without changing the filter,
+so the planner may query a track at any rate (4 Hz) and always gets the filter's exact one-step
+prediction from its last report: a Kalman prediction in several steps is not the same as in one
+(the paper's ``Q`` does not compose, and an IMM mixes its modes again at every step), and what
+the planner sees must not depend on how often it looks. No copy of a filter is made.
+
 Paper (eq. 7-14): state ``[x, u, y, v, psi]`` (north, north speed, east, east speed, heading),
 ``A`` of eq. 9, ``Q = diag(dt^2/2, dt, dt^2/2, dt, dt) sigma_Q^2`` (eq. 11), ``H`` observing
 ``(x, y, psi)`` (eq. 13), ``R`` of eq. 14 with each sensor's own sigma: position on ``x, y``,
-heading (COG when the report has no heading) on ``psi`` (one sigma for all three would give the
-heading a variance of 25 rad^2). The paper gives no values; we use ``sigma_Q = 0.1``. SOG and
-COG are not used: the paper's filter learns velocity from successive positions (we start it from
-the first report's SOG/COG).
+heading (COG when the report has no heading) on ``psi`` (one sigma for all three gave the heading
+a variance of 25 rad^2). The paper gives no values; we use ``sigma_Q = 0.1``. SOG and COG are not
+used: the paper's filter learns velocity from successive positions (we start it from the first
+report's SOG/COG).
 
 Default (beyond the paper): an IMM (filterpy ``IMMEstimator``) of three models on the state
-``[x, vx, y, vy]``: constant velocity, and coordinated turns at +-``TURN_RATE_DEG_S`` to starboard
-and port (a turn at a known rate is linear). Every report updates position and, from SOG and COG,
-velocity, with the velocity covariance rotated into the course frame (along-track from the SOG
-sigma, cross-track ``SOG * sigma_COG``). Mode switching follows mean sojourn times of 120 s (CV)
-and 40 s (turns), so the Markov matrix is computed for each prediction interval.
+``[x, vx, y, vy]``: constant velocity (CV), and coordinated turns at +-``TURN_RATE_DEG_S`` to
+starboard and port (a turn at a known rate is linear), driven by white acceleration of spectral
+density ``Noise.accel_m_s2^2`` and discretised exactly for any interval (a prediction over 3 min
+is as uncertain as its model says, not as a constant acceleration held for 3 min would be).
+Every report updates position and, from SOG and COG, velocity, with the velocity covariance
+rotated into the course frame (along-track from the SOG sigma, cross-track ``SOG * sigma_COG``).
+
+Modes switch as a continuous-time Markov chain, so the Markov matrix of an interval is ``expm(G
+dt)`` of its generator and one mixing over an interval is the chain of its parts. Mean sojourns:
+CV ``CV_SOJOURN_S`` = 10 min (one prediction over 3 min turns the ship for the whole interval in
+the CT modes, so the prior share of turning must be that of real ships, not one turn every
+2 min), turns 40 s. The first report starts the modes at the chain's stationary shares.
 """
 
 from __future__ import annotations
 
-import copy
 import functools
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from filterpy.common import Q_discrete_white_noise
 from filterpy.kalman import IMMEstimator, KalmanFilter
 
 from autopilot.geometry import wrap_pi
 
 TURN_RATE_DEG_S = 0.6
-CV_SOJOURN_S = 120.0
+CV_SOJOURN_S = 600.0  # a ship under way alters course about every 10 min
 TURN_SOJOURN_S = 40.0
+INITIAL_SPEED_SIGMA_M_S = 5.0  # velocity of a ship under way before its first report (per axis)
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,7 +65,7 @@ class Noise:
     sog_m_s: float = 0.1
     cog_rad: float = math.radians(2.0)
     heading_rad: float = math.radians(2.0)  # the reported heading, for the paper's filter
-    accel_m_s2: float = 0.05  # white-acceleration intensity of the CV and CT models
+    accel_m_s2: float = 0.05  # sqrt of the white-acceleration spectral density of CV and CT
     paper_sigma_q: float = 0.1
 
 
@@ -165,6 +178,18 @@ class PaperCV:
     def estimate(self) -> Estimate:
         return _estimate(self.kf.x, self.kf.P)
 
+    def predicted(self, dt: float) -> Estimate:
+        """The estimate ``dt`` after the filter's time, the filter unchanged."""
+        if dt <= 0.0:
+            return self.estimate()
+        a = self.transition(dt)
+        x = a @ self.kf.x
+        p = a @ self.kf.P @ a.T + self.process_noise(dt)
+        return _estimate(x, p)
+
+
+# -- the IMM's models -----------------------------------------------------------------------
+
 
 def ct_transition(omega: float, dt: float) -> np.ndarray:
     """Coordinated turn at rate ``omega`` (rad/s, positive to starboard) on ``[x, vx, y, vy]``."""
@@ -181,6 +206,103 @@ def ct_transition(omega: float, dt: float) -> np.ndarray:
     )
 
 
+def ct_process_noise(omega: float, dt: float, q: float) -> np.ndarray:
+    """Exact discretisation of white acceleration of spectral density ``q`` on both axes,
+    ``int_0^dt F(s) G q G^T F(s)^T ds``, for the coordinated turn at ``omega`` (CV at 0).
+
+    The noise is isotropic and a turn only rotates the velocity, so ``Q_vv = q dt I``, ``Q_pp =
+    2 q (dt - sin(w dt)/w) / w^2 I`` and ``Q_pv`` has a rotational part; at ``omega = 0`` these
+    are the CV model's ``q [[dt^3/3, dt^2/2], [dt^2/2, dt]]``. Exact for any interval, so a
+    prediction over 3 min is as uncertain as the model says, not as a constant acceleration
+    held for 3 min would be."""
+    if abs(omega * dt) < 1e-4:  # series to the first neglected order (w dt)^2
+        pp = dt**3 / 3.0
+        pv = dt**2 / 2.0
+        rot = omega * dt**3 / 6.0
+    else:
+        s, c = math.sin(omega * dt), math.cos(omega * dt)
+        pp = 2.0 * (dt - s / omega) / omega**2
+        pv = (1.0 - c) / omega**2
+        rot = (dt - s / omega) / omega
+    # [x, vx, y, vy]: cov(x, vx) = cov(y, vy) = pv; cov(x, vy) = rot, cov(y, vx) = -rot
+    return q * np.array(
+        [
+            [pp, pv, 0.0, rot],
+            [pv, dt, -rot, 0.0],
+            [0.0, -rot, pp, pv],
+            [rot, 0.0, pv, dt],
+        ]
+    )
+
+
+_F_TEMPLATE = np.array([np.eye(4)] * 3)
+
+
+def _model_matrices(dt: float, omega: float, q: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """F and Q of (CV, CT+omega, CT-omega) over ``dt``, stacked, and ``markov(dt)``:
+    ``ct_transition`` and ``ct_process_noise`` written out as one array each, because the
+    planner asks for them for every track at 4 Hz (the tests hold the two writings equal)."""
+    d2, d3 = dt * dt, dt * dt * dt
+    # CV
+    cv_pp, cv_pv, vv = q * d3 / 3.0, q * d2 / 2.0, q * dt
+    # CT at +-omega: F and Q of -omega are those of +omega with the rotational terms negated
+    s, c = math.sin(omega * dt), math.cos(omega * dt)
+    a, b = s / omega, (1.0 - c) / omega
+    if abs(omega * dt) < 1e-4:
+        pp, pv, rot = cv_pp, cv_pv, q * omega * d3 / 6.0
+    else:
+        pp, pv, rot = q * 2.0 * (dt - a) / omega**2, q * b / omega, q * (dt - a) / omega
+    f = _F_TEMPLATE.copy()  # the ones on the diagonals
+    f[0, 0, 1] = f[0, 2, 3] = dt
+    f[1:3, 0, 1] = f[1:3, 2, 3] = a
+    f[1:3, 1, 1] = f[1:3, 3, 3] = c
+    f[1, 0, 3], f[1, 1, 3], f[1, 2, 1], f[1, 3, 1] = -b, -s, b, s
+    f[2, 0, 3], f[2, 1, 3], f[2, 2, 1], f[2, 3, 1] = b, s, -b, -s
+    qs = np.zeros((3, 4, 4))
+    for j, (p_p, p_v, v_v) in enumerate(((cv_pp, cv_pv, vv), (pp, pv, vv), (pp, pv, vv))):
+        qs[j, 0, 0] = qs[j, 2, 2] = p_p
+        qs[j, 0, 1] = qs[j, 1, 0] = qs[j, 2, 3] = qs[j, 3, 2] = p_v
+        qs[j, 1, 1] = qs[j, 3, 3] = v_v
+    for j, r in ((1, rot), (2, -rot)):  # cov(x, vy) = -cov(y, vx)
+        qs[j, 0, 3] = qs[j, 3, 0] = r
+        qs[j, 1, 2] = qs[j, 2, 1] = -r
+    return f, qs, markov(dt)
+
+
+def mode_generator() -> np.ndarray:
+    """Generator of the mode chain (CV, CT+, CT-): rates out of each mode in 1/s."""
+    g = np.zeros((3, 3))
+    g[0, 1] = g[0, 2] = 0.5 / CV_SOJOURN_S
+    g[1, 0] = g[2, 0] = 1.0 / TURN_SOJOURN_S
+    np.fill_diagonal(g, -g.sum(axis=1))
+    return g
+
+
+@functools.cache
+def _generator_eig() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # The chain is a star around CV (a tree), hence reversible: real eigenvalues, diagonalisable.
+    w, v = np.linalg.eig(mode_generator())
+    return w.real, v.real, np.linalg.inv(v.real)
+
+
+def markov(dt: float) -> np.ndarray:
+    """Mode transition probabilities over ``dt``: ``expm(G dt)`` (Chapman-Kolmogorov holds, so
+    one step over an interval is the same chain as many steps over its parts)."""
+    w, v, v_inv = _generator_eig()
+    p = (v * np.exp(w * dt)) @ v_inv
+    return np.maximum(p, 0.0, out=p)  # rounding may leave -1e-18 where there is no way
+
+
+def stationary_mode_probabilities() -> np.ndarray:
+    """The chain's long-run share of each mode: the prior before a ship's first report."""
+    g = mode_generator()
+    a = np.vstack([g.T, np.ones(len(g))])
+    b = np.zeros(len(g) + 1)
+    b[-1] = 1.0
+    pi, *_ = np.linalg.lstsq(a, b, rcond=None)
+    return np.asarray(pi / pi.sum())
+
+
 class ManoeuvringIMM:
     """CV + CT(+omega) + CT(-omega), position and velocity measured."""
 
@@ -188,42 +310,41 @@ class ManoeuvringIMM:
         self.noise = noise
         omega = math.radians(TURN_RATE_DEG_S)
         self.omegas = (0.0, omega, -omega)
-        vn = ve = 0.0
-        if m.sog_m_s is not None and m.cog_rad is not None:
-            vn, ve = m.sog_m_s * math.cos(m.cog_rad), m.sog_m_s * math.sin(m.cog_rad)
+        z, r = self.measurement(m, None)
+        if m.sog_m_s is None or m.cog_rad is None:
+            r[1::2, 1::2] = np.eye(2) * INITIAL_SPEED_SIGMA_M_S**2
         filters = []
         for _ in self.omegas:
             kf = KalmanFilter(dim_x=4, dim_z=4)
-            kf.x = np.array([m.north_m, vn, m.east_m, ve])
-            kf.P = np.diag([noise.position_m**2, 1.0, noise.position_m**2, 1.0])
+            kf.x = z.copy()
+            kf.P = r.copy()
             kf.H = np.eye(4)
             filters.append(kf)
-        self.imm = IMMEstimator(filters, np.array([0.8, 0.1, 0.1]), self.markov(1.0))
+        self.imm = IMMEstimator(filters, stationary_mode_probabilities(), markov(0.0))
+        self._models: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
-    @staticmethod
-    def markov(dt: float) -> np.ndarray:
-        stay_cv = math.exp(-dt / CV_SOJOURN_S)
-        stay_ct = math.exp(-dt / TURN_SOJOURN_S)
-        leave_cv, _leave_ct = (1.0 - stay_cv) / 2.0, (1.0 - stay_ct) / 2.0
-        return np.array(
-            [
-                [stay_cv, leave_cv, leave_cv],
-                [1.0 - stay_ct, stay_ct, 0.0],
-                [1.0 - stay_ct, 0.0, stay_ct],
-            ]
-        )
+    def matrices(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each model's F and Q over ``dt`` (stacked, model first), and the Markov matrix."""
+        return _model_matrices(dt, self.omegas[1], self.noise.accel_m_s2**2)
 
     def predict(self, dt: float) -> None:
-        q, transitions, markov = _imm_matrices(round(dt, 6), self.noise.accel_m_s2, self.omegas)
-        for kf, f in zip(self.imm.filters, transitions, strict=True):
+        """The IMM's prediction over the whole interval since the last report, through filterpy:
+        one mixing with the Markov matrix of ``dt``, then each model's Kalman prediction. Called
+        once between two updates (the tracker predicts queries with ``predicted``)."""
+        fs, qs, m = self.matrices(dt)
+        for kf, f, q in zip(self.imm.filters, fs, qs, strict=True):
             kf.F = f
             kf.Q = q
-        self.imm.M = markov
+        self.imm.M = m
+        # filterpy computes the mixing weights and the predicted mode probabilities (cbar) at
+        # the end of update() with the Markov matrix of that moment; recompute them for this dt.
+        self.imm._compute_mixing_probabilities()
         self.imm.predict()
+        self._models = None
 
-    def update(self, m: Measurement) -> None:
+    def measurement(self, m: Measurement, x: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """``z = [north, vn, east, ve]`` and its ``R``."""
         n = self.noise
-        x = self.imm.x
         if m.sog_m_s is not None and m.cog_rad is not None:
             vn, ve = m.sog_m_s * math.cos(m.cog_rad), m.sog_m_s * math.sin(m.cog_rad)
             c, s = math.cos(m.cog_rad), math.sin(m.cog_rad)
@@ -231,31 +352,59 @@ class ManoeuvringIMM:
             rot = np.array([[c, -s], [s, c]])
             v_cov = rot @ np.diag([along, cross]) @ rot.T
         else:  # no velocity reported: a measurement so loose it only keeps the shapes right
-            vn, ve = float(x[1]), float(x[3])
+            vn, ve = (float(x[1]), float(x[3])) if x is not None else (0.0, 0.0)
             v_cov = np.eye(2) * 1e6
         r = np.zeros((4, 4))
         r[0, 0] = r[2, 2] = n.position_m**2
-        r[np.ix_([1, 3], [1, 3])] = v_cov
+        r[1::2, 1::2] = v_cov
+        return np.array([m.north_m, vn, m.east_m, ve]), r
+
+    def update(self, m: Measurement) -> None:
+        z, r = self.measurement(m, self.imm.x)
         for kf in self.imm.filters:
             kf.R = r
-        self.imm.update(np.array([m.north_m, vn, m.east_m, ve]))
+        self.imm.update(z)
+        self._models = None
 
     def estimate(self) -> Estimate:
         return _estimate(self.imm.x, self.imm.P)
 
+    def predicted(self, dt: float) -> Estimate:
+        """The IMM's exact prediction ``dt`` after its last update, the filter unchanged: one
+        mixing with ``markov(dt)``, each model predicted over ``dt``, and the moment-matched
+        mixture of the models weighted by the predicted mode probabilities (filterpy's own
+        ``predict`` weights them by the last update's, which ignores the switching since)."""
+        if dt <= 0.0:
+            return self.estimate()
+        x, p = self.predicted_state(dt)
+        return _estimate(x, p)
+
+    def predicted_state(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """``predicted`` as the mixture's mean and covariance on ``[x, vx, y, vy]``."""
+        if self._models is None:  # the models as at the last update, stacked once per update
+            fs = self.imm.filters
+            self._models = (
+                np.array(self.imm.mu, dtype=float),
+                np.array([kf.x for kf in fs]),
+                np.array([kf.P for kf in fs]),
+            )
+        mu, xs, ps = self._models
+        f, q, m = self.matrices(dt)
+        cbar = mu @ m  # predicted mode probabilities
+        omega = m * (mu[:, None] / cbar[None, :])  # omega[i, j] = P(was i | is j)
+        x0 = omega.T @ xs  # mixed initial state of each model j
+        d = xs[None, :, :] - x0[:, None, :]  # d[j, i] = x_i - x0_j
+        p0 = np.tensordot(omega.T, ps, axes=1) + (d * omega.T[:, :, None]).transpose(0, 2, 1) @ d
+        xp = (f @ x0[:, :, None])[:, :, 0]
+        pp = f @ p0 @ f.transpose(0, 2, 1) + q
+        x = cbar @ xp
+        e = xp - x
+        p = np.tensordot(cbar, pp, axes=1) + (e.T * cbar) @ e
+        return x, p
+
     @property
     def mode_probabilities(self) -> np.ndarray:
         return np.asarray(self.imm.mu)
-
-
-@functools.lru_cache(maxsize=256)
-def _imm_matrices(
-    dt: float, accel: float, omegas: tuple[float, ...]
-) -> tuple[np.ndarray, list[np.ndarray], np.ndarray]:
-    """Q, the models' F and the Markov matrix for one interval (most intervals are the 0.25 s
-    planner tick, so they are computed once)."""
-    q = Q_discrete_white_noise(2, dt=dt, var=accel**2, block_size=2)
-    return q, [ct_transition(w, dt) for w in omegas], ManoeuvringIMM.markov(dt)
 
 
 TrackFilter = PaperCV | ManoeuvringIMM
@@ -267,7 +416,3 @@ def make_filter(kind: str, m: Measurement, noise: Noise) -> TrackFilter:
     if kind == "imm":
         return ManoeuvringIMM(m, noise)
     raise ValueError(f"unknown filter {kind!r}")
-
-
-def snapshot(f: TrackFilter) -> TrackFilter:
-    return copy.deepcopy(f)

@@ -1,10 +1,15 @@
 """The tracker step: every report initiates or updates its MMSI's track; every planner tick
-predicts all tracks to the tick's time and deletes the silent ones. Time comes from the reports
+moves all tracks to the tick's time and deletes the silent ones. Time comes from the reports
 (their receive time) and from the planner, never from a clock.
 
-* Late reports (older than the track's time but not than its last report) are applied by going
-  back to the filter as it was at its last report; reports older than that are counted and
-  dropped (``out_of_order``).
+* A track's filter stays as it was at its last report; its estimate at the tick's time is the
+  filter's one-step prediction from that report (``TrackFilter.predicted``), computed when first
+  asked for and kept until the time or the filter changes. So a 4 Hz planner sees exactly what a
+  1 Hz one would (several predictions in a row are not one prediction, for an IMM above all:
+  each mixes the modes again), and no copy of the filter is ever needed.
+* Late reports (older than the track's time but not than its last report) are applied like any
+  other: the filter is still at its last report. Reports older than that are counted and dropped
+  (``out_of_order``).
 * Duplicates: a report less than ``DUPLICATE_S`` after the track's last report is the same
   transmission heard again (both AIS channels, a second receiver, a repeated line) and is
   dropped (``duplicate``, logged once): updating with it would count one measurement twice and
@@ -24,14 +29,7 @@ import math
 from collections import Counter
 from dataclasses import dataclass, field
 
-from autopilot.tracking.filters import (
-    Estimate,
-    Measurement,
-    Noise,
-    TrackFilter,
-    make_filter,
-    snapshot,
-)
+from autopilot.tracking.filters import Estimate, Measurement, Noise, TrackFilter, make_filter
 
 log = logging.getLogger(__name__)
 
@@ -45,21 +43,29 @@ DUPLICATE_S = 0.5
 @dataclass
 class Track:
     mmsi: int
-    filter: TrackFilter
-    t_s: float  # the filter's time
+    filter: TrackFilter  # as at the last report
+    t_s: float  # the time the estimate is for
     last_report_s: float
     last_report_ne: tuple[float, float]
-    at_last_report: TrackFilter
     reports: int = 1
     gated: list[Measurement] = field(default_factory=list)
+    _estimate: tuple[float, Estimate] | None = field(default=None, repr=False)
 
     def predict_to(self, t_s: float) -> None:
         if t_s > self.t_s:
-            self.filter.predict(t_s - self.t_s)
             self.t_s = t_s
 
     def estimate(self) -> Estimate:
-        return self.filter.estimate()
+        """The filter's prediction from its last report to ``t_s`` (cached for that time)."""
+        cached = self._estimate
+        if cached is None or cached[0] != self.t_s:
+            cached = (self.t_s, self.filter.predicted(self.t_s - self.last_report_s))
+            self._estimate = cached
+        return cached[1]
+
+    def predicted(self, t_s: float) -> Estimate:
+        """The estimate at ``t_s`` (not before the last report), the track's time unchanged."""
+        return self.filter.predicted(max(t_s - self.last_report_s, 0.0))
 
     def age_s(self, t_s: float) -> float:
         return t_s - self.last_report_s
@@ -77,7 +83,7 @@ class Tracker:
 
     def initiate(self, mmsi: int, m: Measurement) -> Track:
         f = make_filter(self.kind, m, self.noise)
-        track = Track(mmsi, f, m.t_s, m.t_s, (m.north_m, m.east_m), snapshot(f))
+        track = Track(mmsi, f, m.t_s, m.t_s, (m.north_m, m.east_m))
         self.tracks[mmsi] = track
         self.counters["initiated"] += 1
         return track
@@ -87,7 +93,7 @@ class Tracker:
         jump = math.hypot(m.north_m - track.last_report_ne[0], m.east_m - track.last_report_ne[1])
         if jump / dt > MAX_SPEED_M_S and jump > 100.0:
             return True
-        est = track.estimate()
+        est = track.predicted(m.t_s)
         miss = math.hypot(m.north_m - est.north_m, m.east_m - est.east_m)
         return miss > 100.0 + 4.0 * est.pos_sigma_m + 0.5 * MAX_ACCEL_M_S2 * dt * dt
 
@@ -105,18 +111,17 @@ class Tracker:
             return "out_of_order"
         if m.t_s - track.last_report_s < DUPLICATE_S:
             return self._duplicate(track)
-        if m.t_s < track.t_s:  # late: go back to the filter at its last report
-            track.filter = snapshot(track.at_last_report)
-            track.t_s = track.last_report_s
+        if m.t_s < track.t_s:  # late: the filter is still at its last report, apply it there
             self.counters["late"] += 1
-        track.predict_to(m.t_s)
         if self.impossible(track, m):
             return self._gate(track, m)
         track.gated.clear()
+        track.filter.predict(m.t_s - track.last_report_s)
         track.filter.update(m)
+        track.t_s = m.t_s
+        track._estimate = None
         track.last_report_s = m.t_s
         track.last_report_ne = (m.north_m, m.east_m)
-        track.at_last_report = snapshot(track.filter)
         track.reports += 1
         self.counters["updated"] += 1
         return "updated"
@@ -152,6 +157,7 @@ class Tracker:
         return "gated"
 
     def predict_all(self, t_s: float) -> None:
+        """Move every track to ``t_s``; each estimate is computed when first asked for."""
         for track in self.tracks.values():
             track.predict_to(t_s)
 
