@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import logging
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.linalg import expm
 
+from ais_gateway.nmea import AisDecoder
+from ais_gateway.transponder import TransponderBank
 from autopilot.tracking.filters import (
+    STOP_EVERY_S,
     TURN_RATE_DEG_S,
     Estimate,
     ManoeuvringIMM,
@@ -18,10 +22,19 @@ from autopilot.tracking.filters import (
     PaperCV,
     ct_process_noise,
     ct_transition,
+    drift_process_noise,
+    drift_transition,
     markov,
     mode_generator,
 )
 from autopilot.tracking.tracker import SILENCE_S, Tracker
+from sitl_plant.world import World
+from usv_wire.geodesy import LocalFrame
+from usv_wire.scenario import load
+from usv_wire.schemas import AisPosition
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+KN = 1852.0 / 3600.0
 
 NOISE = Noise(position_m=5.0, paper_sigma_q=0.1)
 
@@ -232,8 +245,9 @@ def van_loan(a: np.ndarray, gqg: np.ndarray, dt: float) -> tuple[np.ndarray, np.
 
 
 def continuous_models(noise: Noise) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(A, G Q G^T) of CV, CT+ and CT- on [x, vx, y, vy], written from their definitions: a turn
-    rotates the velocity at omega (to starboard: north speed into east speed)."""
+    """(A, G Q G^T) of CV, CT+, CT- and drift on [x, vx, y, vy], written from their definitions:
+    a turn rotates the velocity at omega (to starboard: north speed into east speed); the drift's
+    velocity relaxes at 1/tau, driven to a stationary variance sigma^2 (intensity 2 sigma^2/tau)."""
     w = math.radians(TURN_RATE_DEG_S)
     q = noise.accel_m_s2**2
     out = []
@@ -242,6 +256,11 @@ def continuous_models(noise: Noise) -> list[tuple[np.ndarray, np.ndarray]]:
         a[0, 1] = a[2, 3] = 1.0
         a[1, 3], a[3, 1] = -omega, omega
         out.append((a, np.diag([0.0, q, 0.0, q])))
+    tau, s = noise.drift_tau_s, noise.drift_m_s
+    a = np.zeros((4, 4))
+    a[0, 1] = a[2, 3] = 1.0
+    a[1, 1] = a[3, 3] = -1.0 / tau
+    out.append((a, np.diag([0.0, 2 * s * s / tau, 0.0, 2 * s * s / tau])))
     return out
 
 
@@ -257,14 +276,18 @@ def test_imm_models_are_the_exact_discretisation_of_their_continuous_models(dt):
     for j, omega in enumerate(f.omegas):  # the readable writing and the fast one agree
         np.testing.assert_allclose(fs[j], ct_transition(omega, dt), atol=1e-12)
         np.testing.assert_allclose(qs[j], ct_process_noise(omega, dt, noise.accel_m_s2**2))
+    np.testing.assert_allclose(fs[3], drift_transition(noise.drift_tau_s, dt), atol=1e-12)
+    np.testing.assert_allclose(
+        qs[3], drift_process_noise(noise.drift_tau_s, noise.drift_m_s, dt), rtol=1e-12
+    )
     np.testing.assert_allclose(m, expm(mode_generator() * dt), atol=1e-12)
 
 
 def test_the_markov_matrix_of_an_interval_is_that_of_its_parts_chained():
     g = mode_generator()
     np.testing.assert_allclose(g.sum(axis=1), 0.0, atol=1e-15)
-    # leaving CV every 10 min (to either turn), a turn after 40 s
-    assert -g[0, 0] == pytest.approx(1.0 / 600.0)
+    # leaving CV every 10 min (to either turn) and for a stop, a turn after 40 s
+    assert -g[0, 0] == pytest.approx(1.0 / 600.0 + 1.0 / STOP_EVERY_S)
     assert -g[1, 1] == pytest.approx(1.0 / 40.0)
     np.testing.assert_allclose(markov(10.0), np.linalg.matrix_power(markov(0.25), 40))
     np.testing.assert_allclose(markov(180.0).sum(axis=1), 1.0)
@@ -372,3 +395,84 @@ def test_the_prediction_a_report_is_applied_to_is_the_one_the_planner_saw():
     track.filter.predict(reports[8].t_s - track.last_report_s)
     x = imm.cbar @ np.array([kf.x for kf in imm.filters])
     np.testing.assert_allclose(x, [seen.north_m, seen.vn_m_s, seen.east_m, seen.ve_m_s])
+
+
+# -- ships that do not go anywhere ----------------------------------------------------------
+
+
+def anchored_ship_errors() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """scenarios/ship_at_anchor.toml through the plant, its transponders and the decoder: every
+    second, (age of the latest report, error of holding it, error of the IMM) against truth."""
+    scenario = load(SCENARIOS / "ship_at_anchor.toml")
+    world = World(scenario)
+    frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
+    bank = TransponderBank(scenario.ais, scenario.seed)
+    decoder = AisDecoder("test")
+    own = scenario.own_ships[0].mmsi
+    noise = Noise(sog_m_s=0.1 * KN, cog_rad=math.radians(1.0))  # the scenario's AIS sigmas
+    tracker = Tracker(own, "imm", noise)
+    last: Measurement | None = None
+    rows = []
+    while world.t_s < scenario.duration_s:
+        world.step()
+        truths = world.truth()
+        for tr in truths:
+            for sentence in bank.observe(tr):
+                for item in decoder.feed(sentence, tr.utc_s):
+                    if isinstance(item, AisPosition) and item.mmsi != own:
+                        n, e = frame.to_local(item.lat_deg, item.lon_deg)
+                        sog = item.sog_kn * KN if item.sog_kn is not None else None
+                        cog = math.radians(item.cog_deg) if item.cog_deg is not None else None
+                        last = Measurement(item.t_s, n, e, sog, cog, None)
+                        tracker.update(item.mmsi, last)
+        if world.steps % 10 or last is None:
+            continue
+        target = next(tr for tr in truths if tr.mmsi != own)
+        tracker.step(target.utc_s)
+        est = next(iter(tracker.tracks.values())).estimate()
+        rows.append(
+            (
+                target.utc_s - last.t_s,
+                math.hypot(last.north_m - target.north_m, last.east_m - target.east_m),
+                math.hypot(est.north_m - target.north_m, est.east_m - target.east_m),
+            )
+        )
+    age, hold, imm = np.array(rows).T
+    return age, hold, imm
+
+
+def test_a_ship_at_anchor_is_predicted_no_worse_than_holding_its_last_report():
+    """The anchored ship drifts with the sea (0.3 m/s, changing within a minute) and reports
+    every 3 min: a prediction that carries on at the velocity of the last report is worse than
+    none. The oracle is the truth and the held report, at every horizon."""
+    age, hold, imm = anchored_ship_errors()
+    assert age.max() > 170.0
+    for lo, hi in ((0, 10), (10, 30), (30, 60), (60, 120), (120, 181)):
+        sel = (age >= lo) & (age < hi)
+        assert sel.sum() > 20
+        rms_hold, rms_imm = np.sqrt(np.mean(hold[sel] ** 2)), np.sqrt(np.mean(imm[sel] ** 2))
+        assert rms_imm <= rms_hold, (lo, hi, rms_imm, rms_hold)
+
+
+def test_a_ship_that_stops_is_taken_for_drifting():
+    """Under way at 5 m/s, then stopped and reporting SOG 0: the drift mode takes over and the
+    prediction 3 min on stays where the ship lies instead of sailing on."""
+    tracker = Tracker(1, "imm")
+    for k in range(10):
+        tracker.update(7, straight(10.0 * k, (5.0, 0.0)))  # ends at 450 m north at t = 90
+    for k in range(1, 4):
+        tracker.update(7, Measurement(90.0 + 30.0 * k, 480.0, 0.0, 0.0, 0.0, None))
+    track = tracker.tracks[7]
+    assert track.filter.mode_probabilities[3] > 0.99
+    tracker.step(track.last_report_s + 180.0)
+    est = track.estimate()
+    assert math.hypot(est.north_m - 480.0, est.east_m) < 5.0
+    assert est.sog_m_s < 0.1
+
+
+def test_a_first_report_at_drift_speed_starts_as_drifting_one_under_way_as_moving():
+    drifting = ManoeuvringIMM(Measurement(0.0, 0.0, 0.0, 0.3, 1.0, None), Noise())
+    moving = ManoeuvringIMM(Measurement(0.0, 0.0, 0.0, 5.0, 1.0, None), Noise())
+    assert drifting.mode_probabilities[3] > 0.9
+    assert moving.mode_probabilities[3] < 1e-6
+    np.testing.assert_allclose(drifting.mode_probabilities.sum(), 1.0)

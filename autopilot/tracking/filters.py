@@ -15,19 +15,25 @@ a variance of 25 rad^2). The paper gives no values; we use ``sigma_Q = 0.1``. SO
 used: the paper's filter learns velocity from successive positions (we start it from the first
 report's SOG/COG).
 
-Default (beyond the paper): an IMM (filterpy ``IMMEstimator``) of three models on the state
-``[x, vx, y, vy]``: constant velocity (CV), and coordinated turns at +-``TURN_RATE_DEG_S`` to
-starboard and port (a turn at a known rate is linear), driven by white acceleration of spectral
-density ``Noise.accel_m_s2^2`` and discretised exactly for any interval (a prediction over 3 min
-is as uncertain as its model says, not as a constant acceleration held for 3 min would be).
-Every report updates position and, from SOG and COG, velocity, with the velocity covariance
-rotated into the course frame (along-track from the SOG sigma, cross-track ``SOG * sigma_COG``).
+Default (beyond the paper): an IMM (filterpy ``IMMEstimator``) of four models on the state
+``[x, vx, y, vy]``: constant velocity (CV), coordinated turns at +-``TURN_RATE_DEG_S`` to
+starboard and port (a turn at a known rate is linear), and a drifting ship (engine stopped or at
+anchor: its velocity is the sea's, a Gauss-Markov process of stationary sigma ``Noise.drift_m_s``
+and correlation time ``Noise.drift_tau_s``, so the velocity of one report does not carry the
+position on for minutes; without this mode a ship at anchor, whose reports 3 min apart each show
+another drift, was predicted worse than by holding its last report). CV and CT are driven by
+white acceleration of spectral density ``Noise.accel_m_s2^2``; every model is discretised
+exactly for any interval (a prediction over 3 min is as uncertain as its model says). Every
+report updates position and, from SOG and COG, velocity, with the velocity covariance rotated
+into the course frame (along-track from the SOG sigma, cross-track ``SOG * sigma_COG``).
 
 Modes switch as a continuous-time Markov chain, so the Markov matrix of an interval is ``expm(G
 dt)`` of its generator and one mixing over an interval is the chain of its parts. Mean sojourns:
 CV ``CV_SOJOURN_S`` = 10 min (one prediction over 3 min turns the ship for the whole interval in
 the CT modes, so the prior share of turning must be that of real ships, not one turn every
-2 min), turns 40 s. The first report starts the modes at the chain's stationary shares.
+2 min), turns 40 s; a ship under way stops about once in ``STOP_EVERY_S`` and lies stopped for
+``DRIFT_SOJOURN_S``. Before the first report the modes have the chain's stationary shares; the
+first report's velocity weighs them (a ship heard at 0.3 m/s is drifting).
 """
 
 from __future__ import annotations
@@ -44,7 +50,10 @@ from autopilot.geometry import wrap_pi
 TURN_RATE_DEG_S = 0.6
 CV_SOJOURN_S = 600.0  # a ship under way alters course about every 10 min
 TURN_SOJOURN_S = 40.0
+STOP_EVERY_S = 36_000.0  # a ship under way stops about once in 10 h
+DRIFT_SOJOURN_S = 7_200.0  # ... and lies stopped or at anchor for about 2 h
 INITIAL_SPEED_SIGMA_M_S = 5.0  # velocity of a ship under way before its first report (per axis)
+MODE_FLOOR = 1e-12
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,6 +76,10 @@ class Noise:
     heading_rad: float = math.radians(2.0)  # the reported heading, for the paper's filter
     accel_m_s2: float = 0.05  # sqrt of the white-acceleration spectral density of CV and CT
     paper_sigma_q: float = 0.1
+    # A stopped hull in a seaway: measured on this simulator's 80 m coaster with the default
+    # disturbances (sway drift of 0.28 m/s per axis, autocorrelation 0.48 at 20 s).
+    drift_m_s: float = 0.3
+    drift_tau_s: float = 20.0
 
 
 def _zeros2() -> np.ndarray:
@@ -235,13 +248,44 @@ def ct_process_noise(omega: float, dt: float, q: float) -> np.ndarray:
     )
 
 
-_F_TEMPLATE = np.array([np.eye(4)] * 3)
+def drift_transition(tau: float, dt: float) -> np.ndarray:
+    """A drifting ship: the velocity relaxes to zero with time constant ``tau`` and carries the
+    position by ``tau (1 - exp(-dt/tau))`` at most (an integrated Gauss-Markov velocity)."""
+    beta = math.exp(-dt / tau)
+    block = np.array([[1.0, tau * (1.0 - beta)], [0.0, beta]])
+    out = np.zeros((4, 4))
+    out[:2, :2] = out[2:, 2:] = block
+    return out
 
 
-def _model_matrices(dt: float, omega: float, q: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """F and Q of (CV, CT+omega, CT-omega) over ``dt``, stacked, and ``markov(dt)``:
-    ``ct_transition`` and ``ct_process_noise`` written out as one array each, because the
-    planner asks for them for every track at 4 Hz (the tests hold the two writings equal)."""
+def drift_process_noise(tau: float, sigma: float, dt: float) -> np.ndarray:
+    """Exact discretisation of the drift model whose velocity has stationary sigma ``sigma``
+    (spectral density ``2 sigma^2 / tau``): per axis ``Q_vv = sigma^2 (1 - b^2)``, ``Q_pv =
+    sigma^2 tau (1 - b)^2``, ``Q_pp = 2 sigma^2 tau (dt - 2 tau (1 - b) + tau (1 - b^2) / 2)``
+    with ``b = exp(-dt/tau)`` (for ``dt >> tau`` a random walk of the position)."""
+    b = math.exp(-dt / tau)
+    s2 = sigma * sigma
+    vv = s2 * (1.0 - b * b)
+    pv = s2 * tau * (1.0 - b) ** 2
+    pp = 2.0 * s2 * tau * (dt - 2.0 * tau * (1.0 - b) + 0.5 * tau * (1.0 - b * b))
+    if dt < 1e-3 * tau:  # the closed form cancels; its series
+        pp = 2.0 * s2 * dt**3 / tau * (1.0 / 3.0 - dt / (4.0 * tau))
+    block = np.array([[pp, pv], [pv, vv]])
+    out = np.zeros((4, 4))
+    out[:2, :2] = out[2:, 2:] = block
+    return out
+
+
+_F_TEMPLATE = np.array([np.eye(4)] * 4)
+
+
+def _model_matrices(
+    dt: float, omega: float, q: float, tau: float, sigma: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """F and Q of (CV, CT+omega, CT-omega, drift) over ``dt``, stacked, and ``markov(dt)``:
+    ``ct_transition``, ``ct_process_noise``, ``drift_transition`` and ``drift_process_noise``
+    written out as one array each, because the planner asks for them for every track at 4 Hz
+    (the tests hold the two writings equal)."""
     d2, d3 = dt * dt, dt * dt * dt
     # CV
     cv_pp, cv_pv, vv = q * d3 / 3.0, q * d2 / 2.0, q * dt
@@ -252,14 +296,27 @@ def _model_matrices(dt: float, omega: float, q: float) -> tuple[np.ndarray, np.n
         pp, pv, rot = cv_pp, cv_pv, q * omega * d3 / 6.0
     else:
         pp, pv, rot = q * 2.0 * (dt - a) / omega**2, q * b / omega, q * (dt - a) / omega
+    # drift (per axis: position, velocity)
+    beta = math.exp(-dt / tau)
+    carry = tau * (1.0 - beta)
+    s2 = sigma * sigma
+    d_vv = s2 * (1.0 - beta * beta)
+    d_pv = s2 * tau * (1.0 - beta) ** 2
+    d_pp = 2.0 * s2 * tau * (dt - 2.0 * carry + 0.5 * tau * (1.0 - beta * beta))
+    if dt < 1e-3 * tau:
+        d_pp = 2.0 * s2 * d3 / tau * (1.0 / 3.0 - dt / (4.0 * tau))
     f = _F_TEMPLATE.copy()  # the ones on the diagonals
     f[0, 0, 1] = f[0, 2, 3] = dt
     f[1:3, 0, 1] = f[1:3, 2, 3] = a
     f[1:3, 1, 1] = f[1:3, 3, 3] = c
     f[1, 0, 3], f[1, 1, 3], f[1, 2, 1], f[1, 3, 1] = -b, -s, b, s
     f[2, 0, 3], f[2, 1, 3], f[2, 2, 1], f[2, 3, 1] = b, s, -b, -s
-    qs = np.zeros((3, 4, 4))
-    for j, (p_p, p_v, v_v) in enumerate(((cv_pp, cv_pv, vv), (pp, pv, vv), (pp, pv, vv))):
+    f[3, 0, 1] = f[3, 2, 3] = carry
+    f[3, 1, 1] = f[3, 3, 3] = beta
+    qs = np.zeros((4, 4, 4))
+    for j, (p_p, p_v, v_v) in enumerate(
+        ((cv_pp, cv_pv, vv), (pp, pv, vv), (pp, pv, vv), (d_pp, d_pv, d_vv))
+    ):
         qs[j, 0, 0] = qs[j, 2, 2] = p_p
         qs[j, 0, 1] = qs[j, 1, 0] = qs[j, 2, 3] = qs[j, 3, 2] = p_v
         qs[j, 1, 1] = qs[j, 3, 3] = v_v
@@ -270,10 +327,12 @@ def _model_matrices(dt: float, omega: float, q: float) -> tuple[np.ndarray, np.n
 
 
 def mode_generator() -> np.ndarray:
-    """Generator of the mode chain (CV, CT+, CT-): rates out of each mode in 1/s."""
-    g = np.zeros((3, 3))
+    """Generator of the mode chain (CV, CT+, CT-, drift): rates out of each mode in 1/s."""
+    g = np.zeros((4, 4))
     g[0, 1] = g[0, 2] = 0.5 / CV_SOJOURN_S
+    g[0, 3] = 1.0 / STOP_EVERY_S
     g[1, 0] = g[2, 0] = 1.0 / TURN_SOJOURN_S
+    g[3, 0] = 1.0 / DRIFT_SOJOURN_S
     np.fill_diagonal(g, -g.sum(axis=1))
     return g
 
@@ -296,15 +355,15 @@ def markov(dt: float) -> np.ndarray:
 def stationary_mode_probabilities() -> np.ndarray:
     """The chain's long-run share of each mode: the prior before a ship's first report."""
     g = mode_generator()
-    a = np.vstack([g.T, np.ones(len(g))])
-    b = np.zeros(len(g) + 1)
+    a = np.vstack([g.T, np.ones(4)])
+    b = np.zeros(5)
     b[-1] = 1.0
     pi, *_ = np.linalg.lstsq(a, b, rcond=None)
     return np.asarray(pi / pi.sum())
 
 
 class ManoeuvringIMM:
-    """CV + CT(+omega) + CT(-omega), position and velocity measured."""
+    """CV + CT(+omega) + CT(-omega) + drift, position and velocity measured."""
 
     def __init__(self, m: Measurement, noise: Noise) -> None:
         self.noise = noise
@@ -314,18 +373,35 @@ class ManoeuvringIMM:
         if m.sog_m_s is None or m.cog_rad is None:
             r[1::2, 1::2] = np.eye(2) * INITIAL_SPEED_SIGMA_M_S**2
         filters = []
-        for _ in self.omegas:
+        for _ in range(4):
             kf = KalmanFilter(dim_x=4, dim_z=4)
             kf.x = z.copy()
             kf.P = r.copy()
             kf.H = np.eye(4)
             filters.append(kf)
-        self.imm = IMMEstimator(filters, stationary_mode_probabilities(), markov(0.0))
+        self.imm = IMMEstimator(filters, self.initial_modes(z, r), markov(0.0))
         self._models: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def initial_modes(self, z: np.ndarray, r: np.ndarray) -> np.ndarray:
+        """Mode probabilities after the first report: the chain's stationary share, times the
+        likelihood of the reported velocity under each mode's prior on it (a ship under way,
+        any velocity to a few m/s; a drifting one, the sea's drift): a ship first heard at
+        0.3 m/s is almost surely drifting, one at 5 m/s is under way."""
+        prior = stationary_mode_probabilities()
+        v = z[[1, 3]]
+        r_v = r[1::2, 1::2]
+        spreads = [INITIAL_SPEED_SIGMA_M_S] * 3 + [self.noise.drift_m_s]
+        like = np.array([_gauss2(v, r_v + np.eye(2) * s * s) for s in spreads])
+        post = prior * like
+        total = post.sum()
+        post = post / total if total > 0.0 and np.isfinite(total) else prior
+        post = np.maximum(post, MODE_FLOOR)  # no mode impossible: filterpy divides by them
+        return post / post.sum()
 
     def matrices(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each model's F and Q over ``dt`` (stacked, model first), and the Markov matrix."""
-        return _model_matrices(dt, self.omegas[1], self.noise.accel_m_s2**2)
+        n = self.noise
+        return _model_matrices(dt, self.omegas[1], n.accel_m_s2**2, n.drift_tau_s, n.drift_m_s)
 
     def predict(self, dt: float) -> None:
         """The IMM's prediction over the whole interval since the last report, through filterpy:
@@ -405,6 +481,14 @@ class ManoeuvringIMM:
     @property
     def mode_probabilities(self) -> np.ndarray:
         return np.asarray(self.imm.mu)
+
+
+def _gauss2(v: np.ndarray, cov: np.ndarray) -> float:
+    (a, b), (_, d) = cov.tolist()
+    det = a * d - b * b
+    x, y = float(v[0]), float(v[1])
+    maha = (d * x * x - 2.0 * b * x * y + a * y * y) / det
+    return math.exp(-0.5 * maha) / (2.0 * math.pi * math.sqrt(det))
 
 
 TrackFilter = PaperCV | ManoeuvringIMM
