@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from pathlib import Path
@@ -342,14 +343,17 @@ def test_prediction_does_not_depend_on_how_often_the_planner_asks(kind):
         np.testing.assert_allclose(a.velocity_cov, b.velocity_cov)
 
 
-def test_imm_prediction_is_one_mixing_with_the_markov_matrix_of_the_whole_interval():
+@pytest.mark.parametrize("offset_m", [0.0, 60_000.0])
+def test_imm_prediction_is_one_mixing_with_the_markov_matrix_of_the_whole_interval(offset_m):
     """The IMM's prediction from its last update over dt (Bar-Shalom, Li, Kirubarajan 2001,
     11.6.6), written out here with the Markov matrix expm(G dt) and each model's exact
-    discretisation by Van Loan, against the track a 4 Hz planner sees at that time."""
+    discretisation by Van Loan, against the track a 4 Hz planner sees at that time; also 60 km
+    from the origin of the frame, where second moments about the origin would lose the
+    covariance to rounding."""
     noise = Noise()
     tracker = Tracker(1, "imm", noise)
     for m in manoeuvring_reports()[:10]:
-        tracker.update(7, m)
+        tracker.update(7, dataclasses.replace(m, north_m=m.north_m + offset_m))
     track = tracker.tracks[7]
     imm = track.filter.imm
     mu = np.array(imm.mu)

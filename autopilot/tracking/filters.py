@@ -276,9 +276,6 @@ def drift_process_noise(tau: float, sigma: float, dt: float) -> np.ndarray:
     return out
 
 
-_F_TEMPLATE = np.array([np.eye(4)] * 4)
-
-
 def _model_matrices(
     dt: float, omega: float, q: float, tau: float, sigma: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -305,24 +302,25 @@ def _model_matrices(
     d_pp = 2.0 * s2 * tau * (dt - 2.0 * carry + 0.5 * tau * (1.0 - beta * beta))
     if dt < 1e-3 * tau:
         d_pp = 2.0 * s2 * d3 / tau * (1.0 / 3.0 - dt / (4.0 * tau))
-    f = _F_TEMPLATE.copy()  # the ones on the diagonals
-    f[0, 0, 1] = f[0, 2, 3] = dt
-    f[1:3, 0, 1] = f[1:3, 2, 3] = a
-    f[1:3, 1, 1] = f[1:3, 3, 3] = c
-    f[1, 0, 3], f[1, 1, 3], f[1, 2, 1], f[1, 3, 1] = -b, -s, b, s
-    f[2, 0, 3], f[2, 1, 3], f[2, 2, 1], f[2, 3, 1] = b, s, -b, -s
-    f[3, 0, 1] = f[3, 2, 3] = carry
-    f[3, 1, 1] = f[3, 3, 3] = beta
-    qs = np.zeros((4, 4, 4))
-    for j, (p_p, p_v, v_v) in enumerate(
-        ((cv_pp, cv_pv, vv), (pp, pv, vv), (pp, pv, vv), (d_pp, d_pv, d_vv))
-    ):
-        qs[j, 0, 0] = qs[j, 2, 2] = p_p
-        qs[j, 0, 1] = qs[j, 1, 0] = qs[j, 2, 3] = qs[j, 3, 2] = p_v
-        qs[j, 1, 1] = qs[j, 3, 3] = v_v
-    for j, r in ((1, rot), (2, -rot)):  # cov(x, vy) = -cov(y, vx)
-        qs[j, 0, 3] = qs[j, 3, 0] = r
-        qs[j, 1, 2] = qs[j, 2, 1] = -r
+    z = 0.0
+    # one flat list per array (model, row, column): far cheaper than item assignments
+    f = np.array(
+        [
+            *(1.0, dt, z, z, z, 1.0, z, z, z, z, 1.0, dt, z, z, z, 1.0),  # CV
+            *(1.0, a, z, -b, z, c, z, -s, z, b, 1.0, a, z, s, z, c),  # CT to starboard
+            *(1.0, a, z, b, z, c, z, s, z, -b, 1.0, a, z, -s, z, c),  # CT to port
+            *(1.0, carry, z, z, z, beta, z, z, z, z, 1.0, carry, z, z, z, beta),  # drift
+        ]
+    ).reshape(4, 4, 4)
+    # cov(x, vy) = -cov(y, vx) = rot for the turn to starboard, -rot to port
+    qs = np.array(
+        [
+            *(cv_pp, cv_pv, z, z, cv_pv, vv, z, z, z, z, cv_pp, cv_pv, z, z, cv_pv, vv),
+            *(pp, pv, z, rot, pv, vv, -rot, z, z, -rot, pp, pv, rot, z, pv, vv),
+            *(pp, pv, z, -rot, pv, vv, rot, z, z, rot, pp, pv, -rot, z, pv, vv),
+            *(d_pp, d_pv, z, z, d_pv, d_vv, z, z, z, z, d_pp, d_pv, z, z, d_pv, d_vv),
+        ]
+    ).reshape(4, 4, 4)
     return f, qs, markov(dt)
 
 
@@ -380,7 +378,7 @@ class ManoeuvringIMM:
             kf.H = np.eye(4)
             filters.append(kf)
         self.imm = IMMEstimator(filters, self.initial_modes(z, r), markov(0.0))
-        self._models: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._models: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def initial_modes(self, z: np.ndarray, r: np.ndarray) -> np.ndarray:
         """Mode probabilities after the first report: the chain's stationary share, times the
@@ -457,26 +455,33 @@ class ManoeuvringIMM:
 
     def predicted_state(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """``predicted`` as the mixture's mean and covariance on ``[x, vx, y, vy]``."""
-        if self._models is None:  # the models as at the last update, stacked once per update
-            fs = self.imm.filters
-            self._models = (
-                np.array(self.imm.mu, dtype=float),
-                np.array([kf.x for kf in fs]),
-                np.array([kf.P for kf in fs]),
-            )
-        mu, xs, ps = self._models
+        mu, mean, dxs, second = self._stacked()
         f, q, m = self.matrices(dt)
+        n = len(mu)
         cbar = mu @ m  # predicted mode probabilities
-        omega = m * (mu[:, None] / cbar[None, :])  # omega[i, j] = P(was i | is j)
-        x0 = omega.T @ xs  # mixed initial state of each model j
-        d = xs[None, :, :] - x0[:, None, :]  # d[j, i] = x_i - x0_j
-        p0 = np.tensordot(omega.T, ps, axes=1) + (d * omega.T[:, :, None]).transpose(0, 2, 1) @ d
+        w = (m * mu[:, None]).T / cbar[:, None]  # w[j, i] = P(was i | is j): the mixing weights
+        dx0 = w @ dxs  # each model's mixed initial state, about the posterior mean
+        x0 = dx0 + mean
+        p0 = (w @ second).reshape(n, 4, 4) - dx0[:, :, None] * dx0[:, None, :]
         xp = (f @ x0[:, :, None])[:, :, 0]
         pp = f @ p0 @ f.transpose(0, 2, 1) + q
         x = cbar @ xp
         e = xp - x
-        p = np.tensordot(cbar, pp, axes=1) + (e.T * cbar) @ e
+        p = (cbar @ pp.reshape(n, 16)).reshape(4, 4) + (e.T * cbar) @ e
         return x, p
+
+    def _stacked(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The models as at the last update, once per update: mode probabilities, the posterior
+        mean, the models' offsets from it and their second moments about it, ``P_i + dx_i
+        dx_i^T`` (about the mean, not the origin: positions of 1e4 m would cancel away a 25 m^2
+        covariance)."""
+        if self._models is None:
+            fs = self.imm.filters
+            mean = np.array(self.imm.x, dtype=float)
+            dxs = np.array([kf.x for kf in fs]) - mean
+            second = np.array([kf.P for kf in fs]) + dxs[:, :, None] * dxs[:, None, :]
+            self._models = (np.array(self.imm.mu, dtype=float), mean, dxs, second.reshape(-1, 16))
+        return self._models
 
     @property
     def mode_probabilities(self) -> np.ndarray:
