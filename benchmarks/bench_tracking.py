@@ -219,6 +219,7 @@ def main() -> None:
     print("tracking: RMS position error against truth (m) by age of the latest report (s)")
     print(f"  reception thinned to one report per H s, H = {hs} ({PHASES} seeded phases each);")
     print("  the three methods see the same reports; trackers stepped at 4 Hz, sampled at 1 Hz")
+    print("  (* every report heard, all ages over 1 s: the figure printed before 2026-12-16)")
     head = f"  {'scenario':20s}{'age s':>9s}{'samples':>9s}"
     print(head + f"{'hold':>9s}{'paper CV':>10s}{'IMM':>9s}")
     failures = []
@@ -237,12 +238,9 @@ def main() -> None:
             label = name if lo == 0 else ""
             span = f"{lo}-{hi}" if hi < 10**6 else f"{lo}+"
             print(f"  {label:20s}{span:>9s}{n:9d}{hold:9.1f}{cv:10.1f}{imm:9.1f}")
-        waiting = {k: [e for age, e in full[k] if age > 1.0] for k in METHODS}
-        summary = "  ".join(
-            f"{k} {np.sqrt(np.mean(np.square(v))):.1f}/{np.percentile(v, 95):.1f}"
-            for k, v in waiting.items()
-        )
-        print(f"  {'':20s}full reception, waiting periods, RMS/95th: {summary}")
+        waiting = [rms([r for r in full[k] if r[0] > 1.0], 0, 10**6) for k in METHODS]
+        n, hold, cv, imm = waiting[0][0], *(w[1] for w in waiting)
+        print(f"  {'':20s}{'waiting*':>9s}{n:9d}{hold:9.1f}{cv:10.1f}{imm:9.1f}")
     if failures:
         print(f"  IMM no worse than hold: NO, in {len(failures)} of {cells} cells:")
         for f in failures:
