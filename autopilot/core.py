@@ -163,4 +163,5 @@ def noise_for(ais: Ais) -> Noise:
         position_m=max(ais.position_sigma_m, 1.0),
         sog_m_s=max(ais.sog_sigma_kn, 0.05) * KN,
         cog_rad=math.radians(max(ais.cog_sigma_deg, 0.5)),
+        heading_rad=math.radians(max(ais.heading_sigma_deg, 0.5)),
     )

@@ -86,10 +86,6 @@ def _zeros2() -> np.ndarray:
     return np.zeros((2, 2))
 
 
-def _zeros2() -> np.ndarray:
-    return np.zeros((2, 2))
-
-
 @dataclass(frozen=True, slots=True)
 class Estimate:
     """Position, velocity and their covariance (north, east) at one time.
