@@ -1,4 +1,5 @@
-"""CPA against closed form, encounter classification in every sector, behaviours per encounter."""
+"""CPA against closed form, the situation in every sector and by navigational status, and the
+encounter book (hysteresis, past and clear, a situation classified again on a settled course)."""
 
 from __future__ import annotations
 
@@ -7,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
+from autopilot.colregs.contact import Motion, OwnState, Target, contact
 from autopilot.colregs.cpa import cpa
-from autopilot.colregs.encounters import EncounterLatch, Situation, classify
-from autopilot.planner import OwnState, Planner
+from autopilot.colregs.encounters import EncounterBook
+from autopilot.colregs.situations import Situation, classify
 from autopilot.tracking.filters import Estimate
 from usv_wire.scenario import Colav
 
@@ -43,128 +45,109 @@ def place(bearing_deg: float, distance: float = 1000.0) -> tuple[float, float]:
     return distance * math.cos(b), distance * math.sin(b)
 
 
+def est(ne: tuple[float, float], course_deg: float, speed: float) -> Estimate:
+    v = (speed * math.cos(R(course_deg)), speed * math.sin(R(course_deg)))
+    return Estimate(ne[0], ne[1], v[0], v[1], np.eye(2) * 25.0)
+
+
+OWN = OwnState(0.0, 0.0, 0.0, 0.0, 0.0, 5.0)
+NORTH = Motion(0.0, 5.0, True)
+
+
+def seen(bearing_deg: float, course_deg: float, speed: float, status: int | None = None, d=1000.0):
+    target = Target(7, est(place(bearing_deg, d), course_deg, speed), status, 80.0)
+    return contact(OWN, NORTH, target, 500.0, 4.0, 100.0)
+
+
 # own ship at the origin heading north at 5 m/s; target at a relative bearing, with a course
 CASES = [
-    ("dead ahead, reciprocal", 0.0, 180.0, 5.0, Situation.HEAD_ON),
-    ("10 deg to port, reciprocal", 350.0, 175.0, 5.0, Situation.HEAD_ON),
-    ("starboard bow, heading west", 40.0, 270.0, 5.0, Situation.CROSSING_GIVE_WAY),
-    ("abeam to starboard, heading west", 90.0, 270.0, 5.0, Situation.CROSSING_GIVE_WAY),
+    ("dead ahead, reciprocal", 0.0, 180.0, 5.0, None, Situation.HEAD_ON),
+    ("10 deg to port, reciprocal", 350.0, 175.0, 5.0, None, Situation.HEAD_ON),
+    ("starboard bow, heading west", 40.0, 270.0, 5.0, None, Situation.CROSSING_GIVE_WAY),
+    ("abeam to starboard, heading west", 90.0, 270.0, 5.0, None, Situation.CROSSING_GIVE_WAY),
     (
-        "112 deg to starboard (forward of the sector), heading north-west",
+        "112 deg to starboard, heading north-west",
         112.0,
         315.0,
         5.0,
+        None,
         Situation.CROSSING_GIVE_WAY,
     ),
-    ("port bow, heading east", 320.0, 90.0, 5.0, Situation.CROSSING_STAND_ON),
-    ("248 deg, heading north-east", 248.0, 45.0, 5.0, Situation.CROSSING_STAND_ON),
-    ("slow ship ahead on our course", 0.0, 0.0, 2.0, Situation.OVERTAKING),
-    ("slow ship fine on the starboard bow, same course", 20.0, 10.0, 2.0, Situation.OVERTAKING),
-    ("fast ship astern on our course", 180.0, 0.0, 8.0, Situation.OVERTAKEN),
-    ("fast ship on the port quarter", 200.0, 10.0, 8.0, Situation.OVERTAKEN),
-    ("slow ship astern", 180.0, 0.0, 2.0, Situation.NONE),
+    ("port bow, heading east", 320.0, 90.0, 5.0, None, Situation.CROSSING_STAND_ON),
+    ("248 deg, heading north-east", 248.0, 45.0, 5.0, None, Situation.CROSSING_STAND_ON),
+    ("slow ship ahead on our course", 0.0, 0.0, 2.0, None, Situation.OVERTAKING),
+    ("slow ship fine on the starboard bow", 20.0, 10.0, 2.0, None, Situation.OVERTAKING),
+    ("fast ship astern on our course", 180.0, 0.0, 8.0, None, Situation.OVERTAKEN),
+    ("fast ship on the port quarter", 200.0, 10.0, 8.0, None, Situation.OVERTAKEN),
+    ("not under command, from port", 320.0, 90.0, 5.0, 2, Situation.KEEP_OUT_OF_THE_WAY),
+    ("fishing, head-on", 0.0, 180.0, 3.0, 7, Situation.KEEP_OUT_OF_THE_WAY),
+    ("fishing vessel overtaking us (rule 13 first)", 180.0, 0.0, 8.0, 7, Situation.OVERTAKEN),
+    ("at anchor, any heading", 330.0, 123.0, 0.1, 1, Situation.OBSTACLE),
+    ("stopped, under way", 10.0, 200.0, 0.1, None, Situation.OBSTACLE),
+    ("'at anchor' but making 5 m/s: her motion counts", 0.0, 180.0, 5.0, 1, Situation.HEAD_ON),
 ]
 
 
 @pytest.mark.parametrize(
-    ("what", "bearing", "course", "speed", "expected"), CASES, ids=[c[0] for c in CASES]
+    ("what", "bearing", "course", "speed", "status", "expected"),
+    CASES,
+    ids=[c[0] for c in CASES],
 )
-def test_classification_by_sector(what, bearing, course, speed, expected):
-    assert classify((0.0, 0.0), 0.0, 5.0, place(bearing), R(course), speed) is expected
+def test_classification(what, bearing, course, speed, status, expected):
+    assert classify(seen(bearing, course, speed, status), 5.0, 15.0, 0.5) is expected
 
 
 def test_sector_boundary_at_112_5_degrees_abaft():
-    # target at 113 deg relative, heading north faster than us: it comes up from abaft the beam
-    assert classify((0, 0), 0.0, 5.0, place(113.0), R(0.0), 8.0) is Situation.OVERTAKEN
-    assert classify((0, 0), 0.0, 5.0, place(112.0), R(300.0), 5.0) is Situation.CROSSING_GIVE_WAY
+    # 113 deg relative, heading north faster than us: she comes up from abaft the beam
+    assert classify(seen(113.0, 0.0, 8.0), 5.0, 15.0, 0.5) is Situation.OVERTAKEN
+    assert classify(seen(112.0, 300.0, 5.0), 5.0, 15.0, 0.5) is Situation.CROSSING_GIVE_WAY
 
 
-def test_latch_holds_through_bearing_swings_and_releases_when_past():
-    latch = EncounterLatch(clear_m=500.0, drop_m=5000.0)
-    assert latch.update(
-        7, 0.0, True, Situation.CROSSING_GIVE_WAY, 200.0, 2000.0, True, 40, 300
-    ) is (Situation.CROSSING_GIVE_WAY)
-    # during the manoeuvre the geometry looks like something else: the latch keeps the situation
-    assert latch.update(7, 10.0, False, Situation.HEAD_ON, 100.0, 1000.0, True, 5, 10) is (
-        Situation.CROSSING_GIVE_WAY
+def test_in_doubt_a_meeting_is_head_on():
+    """18 deg on the port bow on a nearly reciprocal course: crossing by the 15 deg cone, head-on
+    within the doubt margin of rule 14(c) (the book classifies with the cone plus the margin)."""
+    c = seen(342.0, 160.0, 5.0)
+    assert classify(c, 5.0, 15.0, 0.5) is Situation.CROSSING_STAND_ON
+    book = EncounterBook(Colav())
+    assert book.situation(c, NORTH) is Situation.HEAD_ON
+
+
+def test_the_book_holds_a_situation_then_releases_it_past_and_clear():
+    colav = Colav()
+    book = EncounterBook(colav)
+    planned = (5.0, 0.0)
+    ahead = seen(0.0, 180.0, 5.0, d=3000.0)
+    (e,) = book.update(0.0, (0.0, 0.0), NORTH, planned, {7: ahead}).values()
+    assert e.situation is Situation.HEAD_ON and not e.provisional
+    # during the manoeuvre she looks like something else: the book keeps the situation
+    swung = seen(300.0, 180.0, 5.0, d=1500.0)
+    assert book.update(100.0, (0.0, 0.0), NORTH, planned, {7: swung})[7].situation is (
+        Situation.HEAD_ON
     )
-    assert latch.update(7, 20.0, False, Situation.NONE, -10.0, 400.0, False, 300, 100) is not None
-    assert latch.update(7, 30.0, False, Situation.NONE, -20.0, 600.0, False, 300, 100) is None
+    # past (abaft the beam), opening, beyond the safe distance, the path clear: 10 s, released
+    astern = Target(7, est((-800.0, 600.0), 180.0, 5.0), None, 80.0)
+    gone = contact(OWN, NORTH, astern, 500.0, 4.0, 100.0)
+    assert 7 in book.update(200.0, (0.0, 0.0), NORTH, planned, {7: gone})
+    assert 7 not in book.update(211.0, (0.0, 0.0), NORTH, planned, {7: gone})
 
 
-def est(north: float, east: float, course_deg: float, speed: float) -> Estimate:
-    v = (speed * math.cos(R(course_deg)), speed * math.sin(R(course_deg)))
-    return Estimate(north, east, v[0], v[1], np.eye(2) * 25.0)
-
-
-PATH = [(0.0, 0.0), (5000.0, 0.0)]
-
-
-def first_command(mode: str, target: Estimate, t: float = 0.0):
-    planner = Planner(Colav(), PATH, 5.0, mode)
-    return planner.tick(OwnState(t, 0.0, 0.0, 0.0, 5.0), {7: target}), planner
-
-
-def turn_deg(command) -> float:
-    return math.degrees((command.course_rad + math.pi) % math.tau - math.pi)
-
-
-@pytest.mark.parametrize("mode", ["paper", "colregs"])
-def test_head_on_turns_to_starboard(mode):
-    command, _ = first_command(mode, est(2000.0, 20.0, 180.0, 5.0))
-    assert command.situation == "head-on"
-    assert 30.0 - 1e-9 <= turn_deg(command) <= 120.0
-
-
-@pytest.mark.parametrize("mode", ["paper", "colregs"])
-def test_crossing_from_right_turns_to_starboard(mode):
-    command, _ = first_command(mode, est(1250.0, 1000.0, 270.0, 4.0))
-    assert command.situation == "crossing-give-way"
-    assert turn_deg(command) >= 30.0
-
-
-def test_paper_crossing_from_right_is_30_deg_right_of_the_bearing():
-    command, _ = first_command("paper", est(1250.0, 1000.0, 270.0, 4.0))
-    assert turn_deg(command) == pytest.approx(math.degrees(math.atan2(1000.0, 1250.0)) + 30.0)
-
-
-def test_paper_overtaking_turns_30_deg_away_from_the_targets_heading():
-    command, _ = first_command("paper", est(600.0, 10.0, 3.0, 2.0))  # heads a little right
-    assert command.situation == "overtaking"
-    assert turn_deg(command) == pytest.approx(-30.0)
-
-
-def test_colregs_overtaking_keeps_clear():
-    command, _planner = first_command("colregs", est(600.0, 10.0, 3.0, 2.0))
-    assert command.situation == "overtaking" and abs(turn_deg(command)) >= 30.0
-    assert command.behaviour.startswith("give-way")
-
-
-@pytest.mark.parametrize("mode", ["paper", "colregs"])
-def test_crossing_from_left_stands_on(mode):
-    command, _ = first_command(mode, est(1250.0, -1000.0, 90.0, 4.0))
-    assert command.situation == "crossing-stand-on"
-    assert command.behaviour == "stand-on" and abs(turn_deg(command)) < 1.0
-
-
-def test_stand_on_acts_to_starboard_when_the_give_way_ship_does_not():
-    planner = Planner(Colav(), PATH, 5.0, "colregs")
-    target = est(1250.0, -1000.0, 90.0, 4.0)
-    behaviours = []
-    for k in range(0, 400, 5):
-        t = float(k)
-        own = OwnState(t, 5.0 * t, 0.0, 0.0, 5.0)
-        moved = est(1250.0, -1000.0 + 4.0 * t, 90.0, 4.0)
-        command = planner.tick(own, {7: moved})
-        behaviours.append(command.behaviour)
-        if command.behaviour.startswith("stand-on-escape"):
-            break
-    assert "stand-on" in behaviours
-    assert command.behaviour == "stand-on-escape-starboard"  # never to port, 17(c)
-    assert command.tcpa_s is not None and command.tcpa_s < Colav().stand_on_tcpa_s
-    assert target.sog_m_s == pytest.approx(4.0)
-
-
-def test_no_risk_follows_the_path():
-    command, _ = first_command("colregs", est(1000.0, 3000.0, 90.0, 4.0))
-    assert command.behaviour == "los" and abs(turn_deg(command)) < 1.0
+def test_a_situation_classified_on_an_unsettled_course_is_classified_again():
+    """While the boat is still turning onto her course the planned course stands for it; once
+    settled, the situation is made again (the old planner latched 'crossing-stand-on' for a
+    ship dead ahead from the COG of an accelerating, turning boat)."""
+    book = EncounterBook(Colav())
+    turning = Motion(R(55.0), 5.0, False)
+    ship = seen(0.0, 180.0, 5.0, d=2600.0)
+    own_ne = (0.0, 0.0)
+    e = book.update(
+        0.0,
+        own_ne,
+        turning,
+        (5.0, 0.0),
+        {7: contact(OWN, turning, Target(7, ship.estimate, None, 80.0), 500.0, 4.0, 100.0)},
+    )
+    first = e.get(7)
+    if first is not None:
+        assert first.provisional
+    settled = book.update(5.0, own_ne, NORTH, (5.0, 0.0), {7: ship})
+    assert settled[7].situation is Situation.HEAD_ON and not settled[7].provisional

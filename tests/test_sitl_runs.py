@@ -49,8 +49,11 @@ def test_basic_encounter(tmp_path, scenario, mode, situation):
     summary = json.loads((out / "summary.json").read_text())
     (encounter,) = summary["encounters"]
     assert summary["collisions"] == 0
-    assert encounter["situation"] == situation
-    assert encounter["compliant"], encounter["verdict"]
+    if encounter["situation"] != "none":  # an early enough action leaves the judge no risk
+        assert encounter["situation"] == situation
+    if mode == "colregs":  # the judge's verdict; Table III is the baseline, not held to it
+        assert encounter["compliant"], encounter["verdict"]
+        assert summary["near_misses"] == 0
     for name in (
         "truth.csv",
         "tracks.csv",
@@ -94,6 +97,28 @@ def test_paper_scenario_end_to_end(tmp_path):
     rescored = sitl("score", str(out))
     assert rescored.returncode == 0
     assert json.loads((out / "summary.json").read_text())["collisions"] == 0
+
+
+def test_a_situation_is_judged_on_a_settled_own_course(tmp_path):
+    """The defect seen beside ArduPilot Rover SITL, reproduced on usv-plant: two ships placed as
+    the boat gets under way (1 m/s, heading 055, her path north). Neither may be taken for a
+    stand-on crossing from the COG of the accelerating, turning boat: the ship dead ahead is
+    head-on, the one on the starboard bow a crossing in which the USV gives way."""
+    out = tmp_path / "run"
+    done = sitl("run", "scenarios/unsettled_start.toml", "--speedup", SPEEDUP, "--out", str(out))
+    assert done.returncode == 0, done.stderr[-3000:]
+    decisions = [json.loads(x) for x in (out / "decisions.jsonl").read_text().splitlines()]
+    first = {}
+    for d in decisions:
+        if d["target_mmsi"] is not None and d["situation"]:
+            first.setdefault(d["target_mmsi"], d["situation"])
+    assert first.get(211000701, "head-on") == "head-on"
+    assert first.get(211000702, "crossing-give-way") == "crossing-give-way"
+    assert "crossing-stand-on" not in {d["situation"] for d in decisions}
+    assert any(d["behaviour"].startswith("give-way-starboard") for d in decisions)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["collisions"] == 0 and summary["near_misses"] == 0
+    assert summary["violations"] == 0, [e["verdict"] for e in summary["encounters"]]
 
 
 def test_bad_scenario_fails_fast_and_starts_nothing(tmp_path):

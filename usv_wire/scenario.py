@@ -70,6 +70,9 @@ class Maneuver(_Table, frozen=True):
 
 
 class OwnShip(_Table, frozen=True):
+    """``speed_m_s`` is the planned speed; she starts under way at it, or at
+    ``initial_speed_m_s`` (e.g. still getting under way when the scenario begins)."""
+
     mmsi: Mmsi
     position_m: Point
     heading_deg: Heading
@@ -78,6 +81,11 @@ class OwnShip(_Table, frozen=True):
     name: str = "USV"
     hull: Literal["telemetron-usv"] = "telemetron-usv"
     system_id: Annotated[int, msgspec.Meta(ge=1, le=250)] | None = None
+    initial_speed_m_s: Annotated[float, msgspec.Meta(ge=0.0, le=13.0)] | None = None
+
+    @property
+    def start_speed_m_s(self) -> float:
+        return self.speed_m_s if self.initial_speed_m_s is None else self.initial_speed_m_s
 
 
 class Target(_Table, frozen=True):
@@ -128,7 +136,8 @@ class Risk(_Table, frozen=True):
     dcpa_m: Positive = 650.0  # the passing distance (at the CPA, or at tcpa_s if later) below which
     tcpa_s: Positive = 720.0
     inner_range_m: Positive = 750.0  # closing within this range is a risk whatever the CPA
-    widen_by_sigma: NonNeg = 1.0  # passing distances narrowed by this many track sigmas
+    widen_by_sigma: NonNeg = 1.0  # passing distances narrowed by this many sigmas
+    own_drift_m_s: NonNeg = 0.2  # the own ship's velocity uncertainty, in those sigmas
 
 
 class SafePassing(_Table, frozen=True):

@@ -107,18 +107,21 @@ class Contact:
         """Not under command, restricted, constrained by her draught, fishing or sailing."""
         return self.nav_status in RULE_18
 
-    def sigma_m(self, dt_s: np.ndarray | float) -> np.ndarray:
-        """The track's position uncertainty ``dt_s`` ahead: the conservative sigma (largest
-        eigenvalue) of ``P_pp + dt (P_pv + P_vp) + dt^2 P_vv``, for many times at once."""
+    def sigma_m(self, dt_s: np.ndarray | float, own_sigma_m_s: float = 0.0) -> np.ndarray:
+        """The uncertainty of where she will be relative to the own ship ``dt_s`` ahead: the
+        track's conservative sigma (largest eigenvalue) of ``P_pp + dt (P_pv + P_vp) + dt^2
+        P_vv``, and the own ship's drift off her steered course (``own_sigma_m_s`` times dt:
+        wind and current put her COG a degree or two off the course ordered, which over minutes
+        of a slow, shallow closing moves the CPA by tens of metres), for many times at once."""
         e = self.estimate
         dt = np.atleast_1d(np.asarray(dt_s, dtype=float))
         cross = e.pos_vel_cov + e.pos_vel_cov.T
         a, b, d = (
-            (e.position_cov[i, j] + dt * cross[i, j] + dt * dt * e.velocity_cov[i, j])
+            e.position_cov[i, j] + dt * cross[i, j] + dt * dt * e.velocity_cov[i, j]
             for i, j in ((0, 0), (0, 1), (1, 1))
         )
         largest = 0.5 * (a + d) + np.sqrt(0.25 * (a - d) ** 2 + b * b)
-        return np.sqrt(np.maximum(largest, 0.0))
+        return np.sqrt(np.maximum(largest, 0.0) + (own_sigma_m_s * dt) ** 2)
 
 
 def contact(

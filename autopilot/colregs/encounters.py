@@ -99,6 +99,7 @@ def passing_m(
     c: Contact,
     horizon_s: float,
     sigmas: float,
+    own_sigma_m_s: float = 0.0,
 ) -> tuple[Cpa, float]:
     """The CPA on a given own motion and the passing distance that rule 7 looks at: at the CPA
     or at the horizon, narrowed by ``sigmas`` of the track's uncertainty then."""
@@ -106,7 +107,7 @@ def passing_m(
     tau = min(max(now.tcpa_s, 0.0), horizon_s)
     rn = c.ne[0] - own_ne[0] + (c.velocity[0] - own_v[0]) * tau
     re = c.ne[1] - own_ne[1] + (c.velocity[1] - own_v[1]) * tau
-    return now, math.hypot(rn, re) - sigmas * float(c.sigma_m(tau)[0])
+    return now, math.hypot(rn, re) - sigmas * float(c.sigma_m(tau, own_sigma_m_s)[0])
 
 
 def reclear_m(c: Contact, colav: Colav) -> float:
@@ -135,7 +136,7 @@ class EncounterBook:
         """Rule 7 on the given own motion; ``strict`` (a ship just past and clear): only inside
         :func:`reclear_m`."""
         r = self.c.risk
-        now, passing = passing_m(own_ne, own_v, c, r.tcpa_s, r.widen_by_sigma)
+        now, passing = passing_m(own_ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         if not now.closing:
             return False
         if strict:
@@ -195,13 +196,14 @@ class EncounterBook:
                     )
                 continue
             if e.provisional and motion.settled:
-                if not self.risky(own_ne, motion.velocity, c):
-                    del self.active[mmsi]  # no risk on the settled course after all
-                    continue
-                e.situation = self.situation(c, motion)
-                e.reference_rad, e.reference_speed_m_s = motion.course_rad, motion.speed_m_s
                 e.provisional = False
-                e.notes.append(f"classified again on the settled course at t={t_s:.0f} s")
+                if e.side == 0.0 and not e.acting:  # nothing done about her yet: look again
+                    if not self.risky(own_ne, motion.velocity, c):
+                        del self.active[mmsi]  # no risk on the settled course after all
+                        continue
+                    e.situation = self.situation(c, motion)
+                    e.reference_rad, e.reference_speed_m_s = motion.course_rad, motion.speed_m_s
+                    e.notes.append(f"classified again on the settled course at t={t_s:.0f} s")
             if self.past_and_clear(e, c, own_ne, motion, planned_v):
                 e.clear_since_s = e.clear_since_s if e.clear_since_s is not None else t_s
                 if t_s - e.clear_since_s >= CLEAR_S:

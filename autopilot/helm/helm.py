@@ -32,7 +32,7 @@ from autopilot.helm.opinion import LAST_RESORT, LEVEL_NAMES, HelmContext, Opinio
 from autopilot.helm.space import Space, predict
 from usv_wire.scenario import Colav
 
-SWITCH_COST = 0.05  # a new choice must be this much cheaper than holding the last one
+SWITCH_COST = 0.15  # a new choice must be this much cheaper than holding the last one
 SETTLE_WINDOW_S = 10.0
 COG_HEADING_LIMIT_RAD = math.radians(20.0)
 
@@ -146,7 +146,13 @@ class Helm:
     ) -> HelmContext:
         limit = los.speed_limit_m_s
         path_speed = self.speed if limit is None else min(self.speed, limit)
-        extra = [(los.course_rad, path_speed), (own.heading_rad, path_speed)]
+        # the path's course, the present heading, and the motion the encounters were judged on
+        # (so that holding on, which brings no ship not in hand into risk, is always there)
+        extra = [
+            (los.course_rad, path_speed),
+            (own.heading_rad, path_speed),
+            (motion.course_rad, motion.speed_m_s),
+        ]
         extra += [
             (e.reference_rad, e.reference_speed_m_s)
             for e in encounters.values()
@@ -162,6 +168,7 @@ class Helm:
             self.c.safe_passing.horizon_s,
             self.c.risk.tcpa_s,
             self.c.risk.widen_by_sigma,
+            self.c.risk.own_drift_m_s,
         )
         predictions = {m: predict(space, c) for m, c in contacts.items()}
         recent = frozenset(m for m in contacts if self.book.recently_cleared(m, own.t_s))

@@ -9,6 +9,7 @@ cross the contact's course line (ahead of her, or astern)."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -30,6 +31,7 @@ class Space:
     horizon_s: float
     risk_horizon_s: float
     sigmas: float
+    own_sigma_m_s: float
 
     @classmethod
     def around(
@@ -41,16 +43,14 @@ class Space:
         horizon_s: float,
         risk_horizon_s: float,
         sigmas: float,
+        own_sigma_m_s: float,
     ) -> Space:
-        courses = np.radians(np.arange(0.0, 360.0, STEP_DEG))
-        speeds = planned_speed_m_s * np.asarray(SPEED_FRACTIONS)
-        c, s = np.meshgrid(courses, speeds, indexing="ij")
-        course, speed = c.ravel(), s.ravel()
+        course, speed = _grid(planned_speed_m_s)
         if extra:
             ec, es = (np.asarray(x, dtype=float) for x in zip(*extra, strict=True))
-            course, speed = np.concatenate([course, ec]), np.concatenate([speed, es])
+            course, speed = np.concatenate([course, ec % (2 * np.pi)]), np.concatenate([speed, es])
         return cls(
-            course % (2 * np.pi), speed, own_ne, heading_rad, horizon_s, risk_horizon_s, sigmas
+            course, speed, own_ne, heading_rad, horizon_s, risk_horizon_s, sigmas, own_sigma_m_s
         )
 
     def __len__(self) -> int:
@@ -73,6 +73,18 @@ class Space:
             & (np.abs(self.speed_m_s - speed_m_s) < 1e-6)
         )[0]
         return int(hit[0]) if len(hit) else None
+
+
+@functools.lru_cache(maxsize=8)
+def _grid(planned_speed_m_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """The fixed part of the space, made once per planned speed (read-only)."""
+    courses = np.radians(np.arange(0.0, 360.0, STEP_DEG))
+    speeds = planned_speed_m_s * np.asarray(SPEED_FRACTIONS)
+    c, s = np.meshgrid(courses, speeds, indexing="ij")
+    course, speed = c.ravel(), s.ravel()
+    course.setflags(write=False)
+    speed.setflags(write=False)
+    return course, speed
 
 
 def wrap_pi_array(a: np.ndarray) -> np.ndarray:
@@ -101,7 +113,7 @@ def predict(space: Space, c: Contact) -> Prediction:
     def narrowed(horizon_s: float) -> np.ndarray:
         tau = np.clip(tcpa, 0.0, horizon_s)
         distance = np.hypot(rn + wn * tau, re + we * tau)
-        return distance - space.sigmas * c.sigma_m(tau)
+        return distance - space.sigmas * c.sigma_m(tau, space.own_sigma_m_s)
 
     passing = narrowed(space.horizon_s)
     risk_passing = narrowed(space.risk_horizon_s)

@@ -16,6 +16,7 @@ from usv_sitl.judge.verdict import Check
 #: After a speed reduction, getting back more than this fraction of the settled speed is
 #: easing it (the speed counterpart of ``hold_tolerance_deg``).
 SPEED_RETURN_FRACTION = 0.2
+SPEED_TOLERANCE_PCT = 0.5
 
 
 def action_required(ctx: Context) -> bool:
@@ -76,7 +77,8 @@ def substantial(ctx: Context, rule: str) -> Check:
     j, m = ctx.judge, ctx.manoeuvre
     course, at, side = max((*_course_margin(ctx, s), s) for s in _sides(ctx))
     fraction, slow_at = m.slowed_to()
-    speed_margin = (j.substantial_speed_fraction - fraction) * 100.0
+    # speeds come from positions logged to the centimetre: half speed is half within 0.5 %
+    speed_margin = (j.substantial_speed_fraction - fraction) * 100.0 + SPEED_TOLERANCE_PCT
     where = "starboard" if side > 0 else "port"
     if course >= 0.0:
         reason = f"altered {course + j.substantial_course_deg:.0f} deg to {where}"

@@ -114,7 +114,7 @@ def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> 
     """``settle``: measure from the settled course before first risk (give-way vessels); a
     stand-on vessel is measured from her course at first risk itself."""
     s = pair.subject
-    ref = settled_reference(s.t_s, s.heading_deg, episode.start) if settle else episode.start
+    ref = settled_reference(s.t_s, s.heading_deg, episode.ref) if settle else episode.ref
     heading_ref = float(s.heading_deg[ref])
     speed_ref = float(s.sog_m_s[ref])
     alteration = wrap180(s.heading_deg - heading_ref)

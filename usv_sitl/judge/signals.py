@@ -30,9 +30,35 @@ STATUS_NAMES = {
 }
 
 
+MADE_GOOD_S = 30.0
+
+
+def made_good(t: np.ndarray, north: np.ndarray, east: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Course (deg) and speed (m/s) made good over ``MADE_GOOD_S`` centred on each sample
+    (shorter at the ends of the record)."""
+    n = len(t)
+    if n < 2:
+        return np.zeros(n), np.zeros(n)
+    k = max(1, samples_in(t, MADE_GOOD_S / 2.0))
+    lo = np.clip(np.arange(n) - k, 0, n - 1)
+    hi = np.clip(np.arange(n) + k, 0, n - 1)
+    dt = np.maximum(t[hi] - t[lo], 1e-6)
+    vn, ve = (north[hi] - north[lo]) / dt, (east[hi] - east[lo]) / dt
+    return wrap360(np.degrees(np.arctan2(ve, vn))), np.hypot(vn, ve)
+
+
+def samples_in(t: np.ndarray, seconds: float) -> int:
+    step = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+    return round(seconds / max(step, 1e-6))
+
+
 @dataclass(frozen=True)
 class Track:
-    """One vessel's truth series."""
+    """One vessel's truth series. Course and speed made good over ``MADE_GOOD_S`` (centred),
+    from the positions, are what the CPA is computed from: an 80 m ship at 3 m/s yaws +-7 deg in
+    the default sea, and her instantaneous COG would move a CPA 10 minutes away by hundreds of
+    metres from one second to the next; an examiner plots the course she makes good. Speed
+    checks (kept, reduced) read the recorded speed; alterations read the heading."""
 
     mmsi: int
     role: str
@@ -40,10 +66,12 @@ class Track:
     north_m: np.ndarray
     east_m: np.ndarray
     heading_deg: np.ndarray
-    cog_deg: np.ndarray
+    cog_deg: np.ndarray  # as recorded (instantaneous)
     sog_m_s: np.ndarray
     nav_status: np.ndarray
     length_m: np.ndarray
+    course_made_good_deg: np.ndarray  # see :func:`made_good`: what CPAs are computed from
+    speed_made_good_m_s: np.ndarray
 
     @classmethod
     def from_record(cls, rec: Record, mmsi: int) -> Track:
@@ -53,18 +81,27 @@ class Track:
         def col(name: str, default: float = 0.0) -> np.ndarray:
             return np.asarray(s.get(name, [default] * n), dtype=float)
 
+        t, north, east = np.round(col("t_s"), 1), col("north_m"), col("east_m")
+        cmg, smg = made_good(t, north, east)
         return cls(
             mmsi=mmsi,
             role=rec.roles[mmsi],
-            t_s=np.round(col("t_s"), 1),
-            north_m=col("north_m"),
-            east_m=col("east_m"),
+            t_s=t,
+            north_m=north,
+            east_m=east,
             heading_deg=col("heading_deg"),
             cog_deg=col("cog_deg"),
             sog_m_s=col("sog_m_s"),
             nav_status=col("nav_status").astype(int),
             length_m=col("length_m"),
+            course_made_good_deg=cmg,
+            speed_made_good_m_s=smg,
         )
+
+    @property
+    def velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """North and east velocity made good."""
+        return velocity(self.course_made_good_deg, self.speed_made_good_m_s)
 
     def at(self, index: np.ndarray) -> Track:
         return Track(
@@ -78,6 +115,8 @@ class Track:
             self.sog_m_s[index],
             self.nav_status[index],
             self.length_m[index],
+            self.course_made_good_deg[index],
+            self.speed_made_good_m_s[index],
         )
 
 
@@ -112,8 +151,8 @@ class Pair:
 
     @cached_property
     def relative_velocity(self) -> tuple[np.ndarray, np.ndarray]:
-        vn_s, ve_s = velocity(self.subject.cog_deg, self.subject.sog_m_s)
-        vn_o, ve_o = velocity(self.other.cog_deg, self.other.sog_m_s)
+        vn_s, ve_s = self.subject.velocity
+        vn_o, ve_o = self.other.velocity
         return vn_o - vn_s, ve_o - ve_s
 
     def relative_velocity_with(
@@ -122,7 +161,7 @@ class Pair:
         """The relative velocity with the subject's velocity replaced (None: her own)."""
         if subject_velocity is None:
             return self.relative_velocity
-        vn_o, ve_o = velocity(self.other.cog_deg, self.other.sog_m_s)
+        vn_o, ve_o = self.other.velocity
         return vn_o - subject_velocity[0], ve_o - subject_velocity[1]
 
     def cpa_with(

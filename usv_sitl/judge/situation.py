@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from usv_sitl.judge import signals as sig
-from usv_sitl.judge.geometry import distance_after
+from usv_sitl.judge.geometry import distance_after, wrap180
 from usv_sitl.judge.signals import Pair
 from usv_sitl.judge.temporal import first, samples, sustained
 from usv_wire.scenario import Judge
@@ -115,7 +115,7 @@ def risk(
 
 
 def _stationary(pair: Pair, i: int, judge: Judge) -> bool:
-    speed = float(pair.other.sog_m_s[i])
+    speed = float(pair.other.speed_made_good_m_s[i])
     status = int(pair.other.nav_status[i])
     if status in STATIONARY_STATUS and speed <= judge.status_speed_kn * KN:
         return True
@@ -130,9 +130,9 @@ def classify(pair: Pair, i: int, judge: Judge, sector_deg: float | None = None) 
         return Situation.OBSTACLE
     beta_other = float(pair.bearing_of_other_deg[i])
     beta_subject = float(pair.bearing_of_subject_deg[i])
-    if _abaft(beta_subject) and subject.sog_m_s[i] > other.sog_m_s[i]:
+    if _abaft(beta_subject) and subject.speed_made_good_m_s[i] > other.speed_made_good_m_s[i]:
         return Situation.OVERTAKING
-    if _abaft(beta_other) and other.sog_m_s[i] > subject.sog_m_s[i]:
+    if _abaft(beta_other) and other.speed_made_good_m_s[i] > subject.speed_made_good_m_s[i]:
         return Situation.OVERTAKEN
     if int(other.nav_status[i]) in KEEP_OUT_OF_THE_WAY:
         return Situation.KEEP_OUT_OF_THE_WAY
@@ -157,7 +157,7 @@ def readings(pair: Pair, i: int, judge: Judge) -> list[Situation]:
         Situation.CROSSING_STAND_ON,
     ):
         out.append(Situation.HEAD_ON)  # rule 14(c)
-    slow = pair.other.sog_m_s[i] < judge.slow_kn * KN
+    slow = pair.other.speed_made_good_m_s[i] < judge.slow_kn * KN
     if slow and plain not in (Situation.OBSTACLE, Situation.NO_DUTY):
         out.append(Situation.OBSTACLE)
     return out
@@ -176,6 +176,11 @@ class Episode:
     safe_m: float
     other_status: int
     readings: tuple[Situation, ...] = ()
+    settled: int = -1  # where her course was settled (see :func:`settled_at`); -1: at start
+
+    @property
+    def ref(self) -> int:
+        return self.start if self.settled < 0 else self.settled
 
     def read_as(self, situation: Situation) -> Episode:
         return Episode(
@@ -187,6 +192,7 @@ class Episode:
             self.safe_m,
             self.other_status,
             self.readings,
+            self.settled,
         )
 
 
@@ -210,6 +216,30 @@ def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarra
     return sustained(opening & past, samples(pair.t_s, CLEAR_PERSIST_S))
 
 
+GETTING_UNDER_WAY = 0.6  # below this fraction of the speed she soon makes, she is not yet going
+SETTLE_WITHIN_S = 120.0
+STEADY_S = 20.0
+
+
+def settled_at(pair: Pair, start: int) -> int:
+    """Where the subject's course is first established, from first risk on: a ship still
+    getting under way when the risk arises (well below the speed she makes within two minutes)
+    has no course yet; her situation is the one her course, once steady, puts her in. Otherwise
+    the first risk itself."""
+    s, t = pair.subject, pair.t_s
+    soon = samples(t, SETTLE_WITHIN_S)
+    later = float(np.max(s.sog_m_s[start : start + soon + 1]))
+    if s.sog_m_s[start] >= GETTING_UNDER_WAY * later:
+        return start
+    steady = samples(t, STEADY_S)
+    for i in range(start, min(start + soon, len(t) - steady)):
+        heading = wrap180(s.heading_deg[i : i + steady + 1] - s.heading_deg[i])
+        speed = s.sog_m_s[i : i + steady + 1]
+        if np.max(np.abs(heading)) <= 3.0 and np.ptp(speed) <= 0.1 * max(float(speed.max()), 0.1):
+            return i
+    return start
+
+
 def episodes(pair: Pair, judge: Judge) -> list[Episode]:
     """Every episode of risk between the pair, in order."""
     n = len(pair)
@@ -220,7 +250,8 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
         start = first(persistent, i)
         if start is None:
             break
-        options = readings(pair, start, judge)
+        settled = settled_at(pair, start)
+        options = readings(pair, settled, judge)
         situation = options[0]
         safe_m = float(pair.safe_distance_m(judge)[start])
         end = first(past_and_clear(pair, situation, safe_m), start + 1)
@@ -228,6 +259,8 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
         end = end if end is not None else n - 1
         cpa = start + int(np.argmin(pair.range_m[start : end + 1]))
         status = int(pair.other.nav_status[start])
-        out.append(Episode(situation, start, end, cpa, cleared, safe_m, status, tuple(options)))
+        out.append(
+            Episode(situation, start, end, cpa, cleared, safe_m, status, tuple(options), settled)
+        )
         i = end + 1
     return out

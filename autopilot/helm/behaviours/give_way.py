@@ -52,7 +52,7 @@ class GiveWay:
         c = ctx.contacts[e.mmsi]
         v = velocity(e.reference_rad, e.reference_speed_m_s)
         r = ctx.colav.risk
-        now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma)
+        now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
     def _opinion(self, ctx: HelmContext, e: Encounter) -> Opinion:

@@ -1,19 +1,22 @@
-"""Safe passing (rules 7, 8(d), 16): no candidate may pass a ship in hand closer than her safe
-distance (the larger of the configured distance and ``ship_lengths`` of her length) within the
-horizon, nor bring a ship not in hand into risk of collision (closer than ``risk.dcpa_m``: the
-way back to the path must not open a new encounter); room is preferred up to that distance. A
-ship the own ship stands on for is the give-way vessel's to clear while the own ship keeps her
-course (rule 17(a)(i)): for her the veto binds only once the stand-on duty is relaxed. Keeping
-the present course and speed never brings a ship not in hand into risk (if it did, she would be
-in hand), so the veto of a new risk can always be met; it yields at the level of conflicting
-duties."""
+"""Safe passing (rules 7, 8(d), 16). A ship in hand: no candidate may pass her closer than her
+safe distance (the larger of the configured distance and ``ship_lengths`` of her length) within
+the safe-passing horizon, and room is preferred up to the distance at which risk begins; for a
+ship the own ship stands on for, the veto binds only once the stand-on duty is relaxed (she is
+the give-way vessel's to clear while the own ship keeps her course, rule 17(a)(i)). A ship not
+in hand: no candidate may bring her into risk of collision within the risk horizon (the way
+back to the path must not open a new encounter); a ship further off in time is the encounter
+book's to take in hand when she comes, not a reason to steer off the path unbidden. Holding on
+brings no ship not in hand into risk (if it did, she would be in hand), so that veto can always
+be met; it yields at the level of conflicting duties."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from autopilot.colregs.contact import Contact
 from autopilot.colregs.situations import Role
 from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, HelmContext, Opinion
+from autopilot.helm.space import Prediction
 
 ROOM_WEIGHT = 1.0
 
@@ -27,7 +30,20 @@ class SafePassing:
         for mmsi, c in ctx.contacts.items():
             p = ctx.predictions[mmsi]
             e = ctx.encounters.get(mmsi)
-            keeping = e is not None and e.situation.role is Role.STAND_ON and not e.acting
+            if e is None:
+                out.append(self._no_new_risk(ctx, c, p, comfort))
+                out.append(
+                    Opinion(  # once a new risk is allowed, still not inside her safe distance
+                        f"safe passing {mmsi}",
+                        "8(d)",
+                        veto=p.risk_passing_m < c.safe_m,
+                        relax=LAST_RESORT,
+                        applies_from=CONFLICTING_DUTIES,
+                        why=f"pass {mmsi} at least {c.safe_m:.0f} m off",
+                    )
+                )
+                continue
+            keeping = e.situation.role is Role.STAND_ON and not e.acting
             room = np.clip((max(comfort, c.safe_m) - p.passing_m) / max(comfort, c.safe_m), 0, 1)
             out.append(
                 Opinion(
@@ -40,19 +56,18 @@ class SafePassing:
                     why=f"pass {mmsi} at least {c.safe_m:.0f} m off",
                 )
             )
-            if e is None:
-                closing = p.tcpa_s > 0.0
-                risky = closing & (
-                    (p.risk_passing_m < max(comfort, c.safe_m))
-                    | (c.range_m < ctx.colav.risk.inner_range_m)
-                )
-                out.append(
-                    Opinion(
-                        f"no new risk {mmsi}",
-                        "7",
-                        veto=risky,
-                        relax=CONFLICTING_DUTIES,
-                        why=f"bring {mmsi} no closer than {comfort:.0f} m",
-                    )
-                )
         return out
+
+    @staticmethod
+    def _no_new_risk(ctx: HelmContext, c: Contact, p: Prediction, comfort: float) -> Opinion:
+        closing = p.tcpa_s > 0.0
+        risky = closing & (
+            (p.risk_passing_m < max(comfort, c.safe_m)) | (c.range_m < ctx.colav.risk.inner_range_m)
+        )
+        return Opinion(
+            f"no new risk {c.mmsi}",
+            "7",
+            veto=risky,
+            relax=CONFLICTING_DUTIES,
+            why=f"bring {c.mmsi} no closer than {comfort:.0f} m",
+        )

@@ -48,9 +48,8 @@ class StandOn:
         st = ctx.colav.stand_on
         c = ctx.contacts[e.mmsi]
         v = velocity(e.reference_rad, e.reference_speed_m_s)
-        now, passing = passing_m(
-            ctx.own.ne, v, c, ctx.colav.risk.tcpa_s, ctx.colav.risk.widen_by_sigma
-        )
+        r = ctx.colav.risk
+        now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         if not now.closing:
             return "", ""
         if now.tcpa_s < st.extremis_tcpa_s and passing < st.extremis_dcpa_m:

@@ -1,0 +1,26 @@
+"""Safe passing: stationary ships are obstacles, passed at the safe distance. A regression test per
+defect of the old planner, on the kinematic bench (``tests.helm_sim``)."""
+
+from __future__ import annotations
+
+import math
+
+from tests.helm_sim import Ship, alteration_deg, const, simulate, steps
+
+
+def turned(c) -> float:
+    """A command's alteration from north (the bench's own course), + to starboard."""
+    return alteration_deg(math.degrees(c.course_rad))
+
+
+def give_way_commands(run):
+    return [(t, c) for t, c in run.commands if c.behaviour.startswith("give-way")]
+
+
+def test_an_anchored_ship_is_an_obstacle_whatever_her_noisy_course():
+    wobble = [(float(t), float((t * 97) % 360)) for t in range(0, 900, 7)]
+    anchored = Ship(7, 1500.0, -150.0, steps(45.0, *wobble), const(0.15), nav_status=1)
+    run = simulate([anchored], 900)
+    situations = {c.situation for _, c in run.commands if c.situation}
+    assert situations == {"obstacle"}
+    assert run.min_separation(7) >= 500.0
