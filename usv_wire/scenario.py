@@ -149,6 +149,9 @@ class SafePassing(_Table, frozen=True):
     ship_lengths: NonNeg = 4.0
     default_length_m: Positive = 100.0
     horizon_s: Positive = 1200.0
+    #: A manoeuvre is eased only onto courses that still pass a ship in hand this far (above
+    #: the risk distance, so that the track's wander does not bring her back into risk).
+    ease_clear_m: Positive = 750.0
 
 
 class GiveWayRule(_Table, frozen=True):

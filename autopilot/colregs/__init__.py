@@ -1,1 +1,3 @@
-"""Collision risk (CPA/TCPA), encounter classification and the COLREGs behaviours."""
+"""Geometry of collision risk: CPA/TCPA, each contact as a value object, the situation a ship
+puts the own ship in, and the encounters in hand. The behaviours that act on them are in
+``autopilot.helm``."""

@@ -78,8 +78,8 @@ class Encounter:
                 self.held_rad = made
             elif made < self.held_rad - EASE_RAD:
                 self.held_rad, self.eased_s = made, t_s
-            else:
-                self.held_rad = max(self.held_rad, made)
+            elif made > self.held_rad + EASE_RAD:  # gone further: held again from now
+                self.held_rad, self.made_s = made, t_s
         if speed_m_s > self.held_speed_m_s + SPEED_EASE_M_S:
             self.eased_s = t_s
         self.held_speed_m_s = speed_m_s

@@ -14,7 +14,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact, Motion, OwnState, Target, contact
 from autopilot.colregs.encounters import Encounter, EncounterBook
-from autopilot.colregs.situations import Role, Situation
+from autopilot.colregs.situations import Role
 from autopilot.geometry import wrap_pi
 from autopilot.guidance import LosGuidance, LosOutput
 from autopilot.helm.behaviours.base import Behaviour
@@ -23,6 +23,7 @@ from autopilot.helm.behaviours.give_way import (
     HeadOn,
     KeepOutOfTheWay,
     Overtaking,
+    rule_table,
 )
 from autopilot.helm.behaviours.path import FollowPath
 from autopilot.helm.behaviours.safe_passing import SafePassing
@@ -171,19 +172,8 @@ class Helm:
             self.c.risk.own_drift_m_s,
         )
         predictions = {m: predict(space, c) for m, c in contacts.items()}
-        recent = frozenset(m for m in contacts if self.book.recently_cleared(m, own.t_s))
         return HelmContext(
-            own.t_s,
-            own,
-            motion,
-            self.speed,
-            los,
-            space,
-            contacts,
-            predictions,
-            encounters,
-            recent,
-            self.c,
+            own.t_s, own, motion, self.speed, los, space, contacts, predictions, encounters, self.c
         )
 
     @staticmethod
@@ -212,13 +202,7 @@ class Helm:
         return best
 
     def min_alteration_deg(self, e: Encounter) -> float:
-        tables = {
-            Situation.HEAD_ON: self.c.head_on,
-            Situation.CROSSING_GIVE_WAY: self.c.crossing,
-            Situation.OVERTAKING: self.c.overtaking,
-            Situation.KEEP_OUT_OF_THE_WAY: self.c.keep_out_of_the_way,
-        }
-        table = tables.get(e.situation)
+        table = rule_table(self.c, e.situation)
         return table.min_alteration_deg if table else self.c.stand_on.min_alteration_deg
 
     # -- what the helm says -------------------------------------------------------------------

@@ -58,7 +58,6 @@ class HelmContext:
     contacts: dict[int, Contact]
     predictions: dict[int, Prediction]
     encounters: dict[int, Encounter]
-    recently_cleared: frozenset[int]  # ships past and clear a moment ago (see EncounterBook)
     colav: Colav
 
     @property

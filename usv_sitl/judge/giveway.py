@@ -10,13 +10,16 @@ import numpy as np
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.geometry import distance_after, to_body
 from usv_sitl.judge.situation import Situation
-from usv_sitl.judge.temporal import always, window
+from usv_sitl.judge.temporal import always, samples, window
 from usv_sitl.judge.verdict import Check
 
 #: After a speed reduction, getting back more than this fraction of the settled speed is
 #: easing it (the speed counterpart of ``hold_tolerance_deg``).
 SPEED_RETURN_FRACTION = 0.2
 SPEED_TOLERANCE_PCT = 0.5
+EASING_DEG_PER_SAMPLE = 0.2  # the alteration coming back faster than this is being eased
+EASING_M_S2 = 0.02
+EASE_SETTLE_S = 30.0  # an easing's effect is read once the course made good has followed it
 
 
 def action_required(ctx: Context) -> bool:
@@ -175,11 +178,32 @@ def port_to_port(ctx: Context) -> Check:
     return Check("14", "port to port", passed, offset, "m", ctx.time(k), reason, "outcome")
 
 
+def easing_effects(eased: np.ndarray, easing: np.ndarray, settle: int) -> np.ndarray:
+    """The samples at which an easing (a run of ``easing`` samples that leaves the action
+    ``eased`` beyond the tolerance) has had its effect: from its end, for ``settle`` samples."""
+    out = np.zeros_like(eased)
+    n = len(eased)
+    i = 0
+    while i < n:
+        if not easing[i]:
+            i += 1
+            continue
+        j = i
+        while j < n and easing[j]:
+            j += 1
+        if eased[min(j, n - 1)]:
+            out[j : min(j + settle, n)] = True
+        i = j
+    return out
+
+
 def held(ctx: Context, rule: str, size: Check) -> Check | None:
     """Rule 8(d): the action is held until the other is past and clear, or eased only so far as
-    she is still passed at the safe distance. Wherever the alteration (or the speed reduction)
-    has been taken back beyond the tolerance, the straight-line passing distance from there on
-    (as rule 7 sees it, within the risk horizon) must stay outside the safe distance."""
+    she is still passed at the safe distance. Each easing that takes the alteration (or the
+    speed reduction) back beyond the tolerance is judged by its effect: on the motion it leaves,
+    the passing distance (as rule 7 sees it, within the risk horizon) must stay outside the safe
+    distance. What the other ship does later is judged as hers (a new risk she brings about is
+    not the own ship's easing)."""
     if not size.passed:
         return None
     j, m, e, p = ctx.judge, ctx.manoeuvre, ctx.episode, ctx.pair
@@ -188,9 +212,12 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
     if size.unit == "deg":
         side = m.main_side()
         reached = m.reached(side, j.substantial_course_deg)
+        if reached is None:
+            return None
         made = side * m.alteration_deg
-        kept = np.maximum.accumulate(np.where(window(n, reached or 0, until), made, -np.inf))
+        kept = np.maximum.accumulate(np.where(window(n, reached, until), made, -np.inf))
         eased = (kept - made) > j.hold_tolerance_deg
+        easing = np.concatenate([[False], np.diff(made) < -EASING_DEG_PER_SAMPLE])
         what = "the alteration"
     else:
         onset = m.speed_onset()
@@ -199,13 +226,14 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
         speed = p.subject.sog_m_s
         low = np.minimum.accumulate(np.where(window(n, reached, until), speed, np.inf))
         eased = (speed - low) > SPEED_RETURN_FRACTION * m.speed_ref_m_s
+        easing = np.concatenate([[False], np.diff(speed) > EASING_M_S2])
         what = "the speed reduction"
-    if reached is None:
-        return None
+    span = window(n, reached, until)
+    effects = easing_effects(eased & span, easing & span, samples(ctx.t, EASE_SETTLE_S)) & span
     # the passing distance as rule 7 sees it: at the CPA, or at the risk horizon if later
     tau = np.clip(p.tcpa_s, 0.0, j.risk_tcpa_s)
     passing = distance_after(*p.offset, *p.relative_velocity, tau)
-    r = always(passing - e.safe_m, window(n, reached, until) & eased)
+    r = always(passing - e.safe_m, effects)
     if r is None:
         reason = f"{what} held until past and clear"
         return Check(rule, "held until past and clear", True, None, "m", ctx.time(e.end), reason)

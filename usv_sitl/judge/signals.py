@@ -34,14 +34,14 @@ MADE_GOOD_S = 30.0
 
 
 def made_good(t: np.ndarray, north: np.ndarray, east: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Course (deg) and speed (m/s) made good over ``MADE_GOOD_S`` centred on each sample
-    (shorter at the ends of the record)."""
+    """Course (deg) and speed (m/s) made good over the ``MADE_GOOD_S`` up to each sample
+    (shorter at the start of the record): what has been plotted by then, nothing from later."""
     n = len(t)
     if n < 2:
         return np.zeros(n), np.zeros(n)
-    k = max(1, samples_in(t, MADE_GOOD_S / 2.0))
+    k = max(1, samples_in(t, MADE_GOOD_S))
     lo = np.clip(np.arange(n) - k, 0, n - 1)
-    hi = np.clip(np.arange(n) + k, 0, n - 1)
+    hi = np.clip(np.arange(n), 1, n - 1)
     dt = np.maximum(t[hi] - t[lo], 1e-6)
     vn, ve = (north[hi] - north[lo]) / dt, (east[hi] - east[lo]) / dt
     return wrap360(np.degrees(np.arctan2(ve, vn))), np.hypot(vn, ve)
@@ -54,7 +54,7 @@ def samples_in(t: np.ndarray, seconds: float) -> int:
 
 @dataclass(frozen=True)
 class Track:
-    """One vessel's truth series. Course and speed made good over ``MADE_GOOD_S`` (centred),
+    """One vessel's truth series. Course and speed made good over the last ``MADE_GOOD_S``,
     from the positions, are what the CPA is computed from: an 80 m ship at 3 m/s yaws +-7 deg in
     the default sea, and her instantaneous COG would move a CPA 10 minutes away by hundreds of
     metres from one second to the next; an examiner plots the course she makes good. Speed

@@ -21,13 +21,27 @@ import math
 
 import numpy as np
 
-from autopilot.colregs.encounters import Encounter, passing_m
+from autopilot.colregs.encounters import Encounter, passing_m, reclear_m
 from autopilot.colregs.situations import Situation
 from autopilot.geometry import velocity
 from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
-from usv_wire.scenario import GiveWayRule
+from usv_wire.scenario import Colav, GiveWayRule
 
 SIDE_TOLERANCE_RAD = math.radians(2.0)
+
+
+#: Each rule's table in ``[colav]``.
+TABLES = {
+    Situation.HEAD_ON: "head_on",
+    Situation.CROSSING_GIVE_WAY: "crossing",
+    Situation.OVERTAKING: "overtaking",
+    Situation.KEEP_OUT_OF_THE_WAY: "keep_out_of_the_way",
+}
+
+
+def rule_table(colav: Colav, situation: Situation) -> GiveWayRule | None:
+    name = TABLES.get(situation)
+    return getattr(colav, name) if name else None
 
 
 class GiveWay:
@@ -38,7 +52,9 @@ class GiveWay:
     no_crossing_ahead: bool = False
 
     def table(self, ctx: HelmContext) -> GiveWayRule:
-        raise NotImplementedError
+        table = rule_table(ctx.colav, self.situation)
+        assert table is not None
+        return table
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         return [
@@ -55,6 +71,15 @@ class GiveWay:
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
+    def at_risk_again(self, ctx: HelmContext, e: Encounter) -> bool:
+        """Is there risk on the motion steered now (after the manoeuvre was made)? Inside
+        :func:`reclear_m`: below the distance an easing must keep, with room for hysteresis."""
+        c = ctx.contacts[e.mmsi]
+        r = ctx.colav.risk
+        own_v = ctx.motion.velocity
+        now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
+        return now.closing and passing < reclear_m(c, ctx.colav)
+
     def _opinion(self, ctx: HelmContext, e: Encounter) -> Opinion:
         t, s = self.table(ctx), ctx.space
         alteration = s.alteration_rad(e.reference_rad)
@@ -67,7 +92,9 @@ class GiveWay:
         if side != 0.0:  # never to the wrong side, nor back across the course steered at first risk
             veto |= side * alteration < -SIDE_TOLERANCE_RAD
         # once made, the manoeuvre is held, then eased step by step while the ship stays clear
-        clear = ctx.predictions[e.mmsi].passing_m >= max(ctx.colav.risk.dcpa_m, e_safe(ctx, e))
+        clear = ctx.predictions[e.mmsi].passing_m >= max(
+            ctx.colav.safe_passing.ease_clear_m, e_safe(ctx, e)
+        )
         may_ease = clear & e.may_ease(ctx.t_s, t.hold_s, t.review_s)
         if e.side != 0.0:
             eased = e.side * alteration < e.held_rad - math.radians(t.hold_tolerance_deg)
@@ -81,6 +108,14 @@ class GiveWay:
                 enough |= slow & (size >= -SIDE_TOLERANCE_RAD if side != 0.0 else True)
             veto |= ~enough
             why.append("a substantial action")
+        elif e.side != 0.0 and self.at_risk_again(ctx, e):
+            # the manoeuvre eased, or she changed: a new substantial action, from the course now
+            again = e.side * s.alteration_rad(ctx.motion.course_rad)
+            enough = again >= minimum - 1e-6
+            if self.speed_counts:
+                enough |= slow & (again >= -SIDE_TOLERANCE_RAD)
+            veto |= ~enough
+            why.append("at risk again: a new substantial action")
         elif e.side != 0.0:
             why.append("held until past and clear")
         if self.no_crossing_ahead:
@@ -103,29 +138,17 @@ class HeadOn(GiveWay):
     starboard_only = True
     speed_counts = False
 
-    def table(self, ctx: HelmContext) -> GiveWayRule:
-        return ctx.colav.head_on
-
 
 class CrossingGiveWay(GiveWay):
     situation = Situation.CROSSING_GIVE_WAY
     starboard_only = True
     no_crossing_ahead = True
 
-    def table(self, ctx: HelmContext) -> GiveWayRule:
-        return ctx.colav.crossing
-
 
 class Overtaking(GiveWay):
     situation = Situation.OVERTAKING
-
-    def table(self, ctx: HelmContext) -> GiveWayRule:
-        return ctx.colav.overtaking
 
 
 class KeepOutOfTheWay(GiveWay):
     situation = Situation.KEEP_OUT_OF_THE_WAY
     no_crossing_ahead = True
-
-    def table(self, ctx: HelmContext) -> GiveWayRule:
-        return ctx.colav.keep_out_of_the_way

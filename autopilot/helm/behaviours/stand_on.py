@@ -89,7 +89,7 @@ class StandOn:
             veto |= alteration < -SIDE_TOLERANCE_RAD
         passing = ctx.predictions[e.mmsi].passing_m
         if e.side != 0.0:  # held, then eased step by step while she stays clear of risk
-            clear = passing >= max(ctx.colav.risk.dcpa_m, ctx.contacts[e.mmsi].safe_m)
+            clear = passing >= max(ctx.colav.safe_passing.ease_clear_m, ctx.contacts[e.mmsi].safe_m)
             may_ease = clear & e.may_ease(ctx.t_s, st.hold_s, st.review_s)
             veto |= (e.side * alteration < e.held_rad - HOLD_TOLERANCE_RAD) & ~may_ease
             veto |= e.side * alteration < -SIDE_TOLERANCE_RAD
