@@ -136,6 +136,9 @@ class Risk(_Table, frozen=True):
     dcpa_m: Positive = 650.0  # the passing distance (at the CPA, or at tcpa_s if later) below which
     tcpa_s: Positive = 720.0
     inner_range_m: Positive = 750.0  # closing within this range is a risk whatever the CPA
+    #: After the autopilot starts, it listens this long before it manoeuvres (rule 7(c): no
+    #: assumptions on scanty information; a Class A ship under way reports every 2-10 s).
+    listen_s: NonNeg = 12.0
     widen_by_sigma: NonNeg = 1.0  # passing distances narrowed by this many sigmas
     own_drift_m_s: NonNeg = 0.2  # the own ship's velocity uncertainty, in those sigmas
 

@@ -122,6 +122,27 @@ class EncounterBook:
         self.c = colav
         self.active: dict[int, Encounter] = {}
         self.cleared_s: dict[int, float] = {}
+        #: The motion steered before the encounters in hand began (the last with none in hand).
+        self.base: Motion | None = None
+
+    def take_in_hand(
+        self, t_s: float, own_ne: tuple[float, float], motion: Motion, c: Contact
+    ) -> Encounter | None:
+        """A new encounter if she poses a risk on the motion steered now, or on the one steered
+        before the manoeuvre in hand began (the risk with her arose then, though the manoeuvre
+        for another ship hides it now: she is judged from that course, and held to it)."""
+        strict = self.recently_cleared(c.mmsi, t_s)
+        for m in (motion, self.base) if self.base is not None else (motion,):
+            if self.risky(own_ne, m.velocity, c, strict=strict):
+                return Encounter(
+                    c.mmsi,
+                    self.situation(c, m),
+                    t_s,
+                    m.course_rad,
+                    m.speed_m_s,
+                    provisional=not m.settled,
+                )
+        return None
 
     def recently_cleared(self, mmsi: int, t_s: float) -> bool:
         return t_s - self.cleared_s.get(mmsi, -math.inf) < RECLEAR_S
@@ -181,19 +202,14 @@ class EncounterBook:
     ) -> dict[int, Encounter]:
         for mmsi in [m for m in self.active if m not in contacts]:
             del self.active[mmsi]  # out of range or track deleted
+        if not self.active:
+            self.base = motion
         for mmsi, c in contacts.items():
             e = self.active.get(mmsi)
             if e is None:
-                strict = self.recently_cleared(mmsi, t_s)
-                if self.risky(own_ne, motion.velocity, c, strict=strict):
-                    self.active[mmsi] = Encounter(
-                        mmsi,
-                        self.situation(c, motion),
-                        t_s,
-                        motion.course_rad,
-                        motion.speed_m_s,
-                        provisional=not motion.settled,
-                    )
+                taken = self.take_in_hand(t_s, own_ne, motion, c)
+                if taken is not None:
+                    self.active[mmsi] = taken
                 continue
             if e.provisional and motion.settled:
                 e.provisional = False

@@ -68,6 +68,7 @@ class Helm:
         self._headings: deque[tuple[float, float]] = deque()
         self._previous: tuple[float, float] | None = None
         self._manoeuvred = False
+        self._started_s: float | None = None
 
     # -- what the helm looks at -------------------------------------------------------------
 
@@ -117,6 +118,19 @@ class Helm:
                 finished=True,
             )
         motion = self.motion(own, los)
+        if self._started_s is None:
+            self._started_s = own.t_s
+        if own.t_s - self._started_s < self.c.risk.listen_s:
+            self._previous = (los.course_rad, self.speed)
+            return Command(
+                los.course_rad,
+                self.speed,
+                "los",
+                "listening to AIS before deciding (rule 7(c): no assumptions on scanty "
+                "information)",
+                cross_track_m=los.cross_track_m,
+                units=("path",),
+            )
         contacts = self.contacts(own, motion, targets)
         planned_v = (self.speed * math.cos(los.course_rad), self.speed * math.sin(los.course_rad))
         encounters = self.book.update(own.t_s, own.ne, motion, planned_v, contacts)
@@ -191,11 +205,12 @@ class Helm:
         return LAST_RESORT, np.ones(n, dtype=bool)
 
     def choose(self, ctx: HelmContext, cost: np.ndarray, allowed: np.ndarray) -> int:
-        """The cheapest allowed candidate; the last choice if it is still allowed and not
-        clearly dearer (hysteresis: no command swings between two near-equal choices)."""
+        """The cheapest allowed candidate; while ships are in hand, the last choice if it is
+        still allowed and not clearly dearer (hysteresis: no command swings between two
+        near-equal choices). With none in hand the path's course is followed as it moves."""
         masked = np.where(allowed, cost, np.inf)
         best = int(np.argmin(masked))
-        if self._previous is not None:
+        if self._previous is not None and ctx.encounters:  # on the path, the path's course
             held = ctx.space.index_of(*self._previous)
             if held is not None and allowed[held] and masked[held] <= masked[best] + SWITCH_COST:
                 return held

@@ -113,13 +113,10 @@ def assess(scenario: Scenario, rec: Record) -> RunVerdict:
     pairs = {m: Pair.of(own, t) for m, t in series.items() if m != rec.own_mmsi}
     judged = [x for p in pairs.values() for x in conduct(p, judge)]
     others = [e for p in pairs.values() for e, _ in conduct(p.mirrored(), judge)]
-    dues = Dues({}, {})
+    dues = Dues({})
     for e, ctx in judged:
         if e.role == Role.GIVE_WAY.value:
-            due, _ = ctx.due
-            m = ctx.manoeuvre
-            onset = m.substantial_onset(judge.substantial_course_deg, (1.0, -1.0), True)
-            dues.due_s[id(e)] = ctx.time(due) if due is not None else None
+            onset = ctx.manoeuvre.substantial_onset(judge.substantial_course_deg, (1.0, -1.0), True)
             dues.acted_s[id(e)] = ctx.time(onset) if onset is not None else None
     own_conduct = sorted((e for e, _ in judged), key=lambda e: (e.first_risk_t_s, e.other_mmsi))
     excuse(own_conduct, others, pairs, dues, judge)

@@ -8,8 +8,8 @@ apart from a violation, with its evidence; so is an outcome the own ship is not 
   that ship was an immediate danger on the motion departed from: passing inside her safe
   distance within ``immediate_tcpa_s``.
 * Departure, "conflicting duties": the own ship left her course while she had to stand on for
-  one ship because, at the same time, she had to keep out of the way of another whose action was
-  due (within ``apparent_within_s`` of its deadline) and for whom her action began then.
+  one ship because, at the same time (the two CPAs within ``immediate_tcpa_s`` of each other),
+  she had to keep out of the way of another, and her action for that one began then.
 * Not at fault: an outcome (passing distance or side, crossing ahead) towards a ship that had
   acted unlawfully first, in an episode in which the own ship made no unlawful act of her own.
 
@@ -29,10 +29,9 @@ from usv_wire.scenario import Judge
 
 @dataclass(frozen=True)
 class Dues:
-    """When each own-ship give-way episode's action was due and when her action for it began."""
+    """When the own ship's action began in each of her give-way episodes."""
 
-    due_s: dict[int, float | None]  # by id() of the Encounter
-    acted_s: dict[int, float | None]
+    acted_s: dict[int, float | None]  # by id() of the Encounter
 
 
 def _index(pair: Pair, t_s: float) -> int:
@@ -71,7 +70,7 @@ def excuse(
         for check in list(encounter.violations):
             if check.kind == "act":
                 found = _by_other_vessel(check, conduct, pairs, judge) or _by_duty(
-                    check, encounter, own, dues, judge
+                    check, encounter, own, dues, pairs, judge
                 )
             elif check.kind == "outcome" and not acts_failed:
                 found = _not_at_fault(check, encounter, conduct)
@@ -100,25 +99,40 @@ def _by_other_vessel(
 
 
 def _by_duty(
-    check: Check, encounter: Encounter, own: list[Encounter], dues: Dues, judge: Judge
+    check: Check,
+    encounter: Encounter,
+    own: list[Encounter],
+    dues: Dues,
+    pairs: dict[int, Pair],
+    judge: Judge,
 ) -> Departure | None:
+    """Leaving the stand-on course for one ship to keep out of the way of another at the same
+    time: both CPAs within ``immediate_tcpa_s`` of each other (a ship whose CPA is minutes
+    further off is no conflict yet), her risk there, and the own ship's action for her begun
+    by then."""
     if not check.rule.startswith("17(a)"):
         return None
+    tcpa_here = _tcpa(pairs[encounter.other_mmsi], check.t_s)
     for other in own:
         if other is encounter or other.role != Role.GIVE_WAY.value:
             continue
         end = other.clear_t_s if other.clear_t_s is not None else float("inf")
-        due, acted = dues.due_s.get(id(other)), dues.acted_s.get(id(other))
-        if due is None or acted is None or not other.first_risk_t_s <= check.t_s <= end:
+        acted = dues.acted_s.get(id(other))
+        if acted is None or not other.first_risk_t_s <= check.t_s <= end:
             continue
-        served = acted <= check.t_s + judge.extremis_reaction_s
-        if served and check.t_s >= due - judge.apparent_within_s:
+        together = abs(_tcpa(pairs[other.other_mmsi], check.t_s) - tcpa_here)
+        if acted <= check.t_s + judge.extremis_reaction_s and together <= judge.immediate_tcpa_s:
             evidence = (
                 f"at t={check.t_s:.0f} s she had to keep out of the way of {other.other_mmsi} "
-                f"({other.situation}, rule {other.rule}), her action due by t={due:.0f} s"
+                f"({other.situation}, rule {other.rule}) at the same time (CPAs "
+                f"{together:.0f} s apart)"
             )
             return Departure(check, "conflicting duties", evidence)
     return None
+
+
+def _tcpa(pair: Pair, t_s: float) -> float:
+    return float(pair.tcpa_s[max(_index(pair, t_s) - 1, 0)])
 
 
 def _not_at_fault(check: Check, encounter: Encounter, conduct: list[Encounter]) -> Departure | None:
