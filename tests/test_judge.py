@@ -262,7 +262,8 @@ def test_a_far_ship_is_no_conflict_of_duties(tmp_path):
     ships = [own(steps(0.0), steps(5.0, (100, 0.5))), from_port(steps(90.0, (60, 130.0))), far]
     verdict = assess(scenario(), write(tmp_path, ships))
     (e,) = [x for x in verdict.own if x.other_mmsi == TARGET]
-    assert not e.compliant and not e.departures, e.verdict()
+    assert not e.compliant, e.verdict()
+    assert ("17(a)(ii)", "not making it worse") in failed(e)  # never excused by another duty
 
 
 def test_a_twitch_of_the_helm_does_not_make_a_late_alteration_early(tmp_path):
@@ -315,3 +316,77 @@ def test_a_ship_making_way_is_no_obstacle_whatever_her_status_says(tmp_path):
 def test_the_verdict_says_by_what_standard(tmp_path):
     _, verdict = judged(tmp_path, [own(steps(0.0)), head_on()], judge="safe_distance_m = 400.0")
     assert verdict.standard == {"safe_distance_m": 400.0}
+
+
+# -- the examiner's second round ---------------------------------------------------------------
+
+
+def wiggle(base: float, at: float, deviation: float, seconds: float):
+    return steps(base, (at, base + deviation), (at + seconds, base))
+
+
+def test_a_harmless_act_of_the_other_excuses_no_crossing_ahead(tmp_path):
+    """The give-way USV speeds up to cross ahead; the stand-on ship's 6 deg wiggle for 15 s
+    early on (unlawful by 17(a)(i)) had nothing to do with it."""
+    ships = [own(steps(0.0), steps(5.0, (20, 10.0))), from_starboard(wiggle(270.0, 5, 6.0, 15))]
+    e, _ = judged(tmp_path, ships)
+    assert ("15", "not crossing ahead") in failed(e) and not e.departures
+
+
+def test_an_alteration_eased_smoothly_into_close_quarters_is_not_held(tmp_path):
+    """40 deg to starboard, then crept back at 0.19 deg/s: no step to catch, still a return."""
+
+    def creep(t: float) -> float:
+        return 0.0 if t < 20 else 40.0 if t < 40 else max(40.0 - 0.19 * (t - 40), 0.0)
+
+    e, _ = judged(tmp_path, [own(creep), head_on()])
+    assert ("8(d)", "held until past and clear") in failed(e)
+
+
+def test_a_speed_reduction_taken_off_slowly_before_past_is_not_held(tmp_path):
+    def speed(t: float) -> float:
+        return 5.0 if t < 20 else 2.0 if t < 60 else min(2.0 + 0.015 * (t - 60), 5.0)
+
+    e, _ = judged(tmp_path, [own(steps(0.0), speed), from_starboard()])
+    assert ("8(d)", "held until past and clear") in failed(e)
+
+
+def test_a_ship_barely_making_way_is_no_ship_to_stand_on_for(tmp_path):
+    """Dead ahead, 0.3 m/s to the east: she cannot keep out of anybody's way."""
+    e, _ = judged(tmp_path, [own(steps(0.0)), Ship(TARGET, (2000.0, 0.0), steps(90.0), steps(0.3))])
+    assert e.situation == "obstacle" and not e.compliant
+
+
+def test_in_doubt_whether_she_is_overtaking_she_may_assume_she_is(tmp_path):
+    """The USV at 5 m/s comes up with a ship on 000 at 2 m/s from 110 deg on her bow (2.5 deg
+    short of the overtaking sector), on a collision course at t = 400 s, and keeps clear early
+    by 40 deg to starboard: lawful under rule 13(c) (read as crossing, she would have had to
+    stand on)."""
+    import math
+
+    # the own course c whose relative motion comes from 110 deg on the ship's bow
+    c = min(
+        (k / 10.0 for k in range(3600)),
+        key=lambda c: abs(
+            (
+                math.degrees(
+                    math.atan2(
+                        -5.0 * math.sin(math.radians(c)), -(5.0 * math.cos(math.radians(c)) - 2.0)
+                    )
+                )
+                % 360.0
+                - 110.0
+                + 180.0
+            )
+            % 360.0
+            - 180.0
+        ),
+    )
+    meet = (2.0 * 400.0, 0.0)
+    start = (
+        meet[0] - 2000.0 * math.cos(math.radians(c)),
+        meet[1] - 2000.0 * math.sin(math.radians(c)),
+    )
+    slow = Ship(TARGET, (-start[0], -start[1]), steps(0.0), steps(2.0))
+    e, _ = judged(tmp_path, [own(steps(c, (20, c + 40.0), (800, c))), slow])
+    assert "13(c)" in e.reading and e.compliant, e.verdict()

@@ -52,3 +52,24 @@ def check_run_folder(folder) -> float:
     scenario = load(folder / "scenario.toml")
     summary = json.loads((folder / "summary.json").read_text())
     return largest_course_gap_deg(report.figure(scenario, record.read(folder), summary))
+
+
+def test_the_judges_findings_are_marked_where_the_own_ship_was(tmp_path):
+    """A port turn in a head-on: the violation is drawn on the trajectory at the own ship's
+    position when it was decided."""
+    from tests.encounters import head_on, own, scenario, steps, write
+
+    rec = write(tmp_path, [own(steps(0.0, (20, -35.0), (350, 0.0))), head_on()])
+    summary = scoring.score(scenario(), rec)
+    violation = next(v for e in summary["encounters"] for v in e["violations"] if v["rule"] == "14")
+    fig = report.figure(scenario(), rec, summary)
+    marks = [
+        line
+        for ax in fig.axes
+        for line in ax.get_lines()
+        if line.get_marker() == "x" and line.get_color() == "red"
+    ]
+    assert marks
+    i = int(violation["t_s"])
+    east, north = marks[0].get_xdata()[0], marks[0].get_ydata()[0]
+    assert (north, east) == (rec.truth[999000001]["north_m"][i], rec.truth[999000001]["east_m"][i])

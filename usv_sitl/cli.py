@@ -49,7 +49,8 @@ def summary_lines(folder: Path, summary: dict) -> list[str]:
         f"min separation {summary['min_separation_m']} m",
         f"COLREGs judge: {c['count']}/{c['total']} encounters compliant, "
         f"{summary['violations']} violations{f' ({by_rule})' if by_rule else ''}, "
-        f"{summary['departures']} departures under rule 2(b)",
+        f"{summary['departures']} departures under rule 2(b) "
+        f"(standard: {summary.get('judge_standard', 'defaults')})",
     ]
     for e in summary["encounters"]:
         status = "compliant" if e["compliant"] else "NOT COMPLIANT"

@@ -160,6 +160,7 @@ def score(scenario: Scenario, rec: Record) -> dict[str, Any]:
         "colregs_compliant": {"count": sum(e["compliant"] for e in judged), "total": len(judged)},
         "violations": verdict.violations,
         "departures": verdict.departures,
+        "judge_standard": verdict.standard or "defaults",
         "violations_by_rule": verdict.by_rule(),
         "encounters": encounters,
         "other_ships": verdict.as_dict()["other_ships"],

@@ -255,12 +255,15 @@ class Judge(_Table, frozen=True):
       in close quarters, one that passes inside it was;
     * head-on (rule 14): each sees the other within ``head_on_sector_deg`` = 15 deg of her head
       (the paper's Table II cone); within ``doubt_deg`` = 7.5 deg more the situation is in doubt
-      and rule 14(c) lets the own ship treat it as head-on, so conduct is judged both ways and
-      the kinder reading kept; 22.5 deg abaft the beam (rules 13, 15) is the rules' own number;
+      and rule 14(c) lets the own ship treat it as head-on, as does rule 13(c) within as much of
+      22.5 deg abaft the beam (the rules' own number) for an overtaking, so conduct is judged
+      the plain way, and the other way only if that finds it lawful;
     * a ship slower than ``stationary_kn`` = 0.5 kn, or at anchor, moored or aground (and not
       making more than ``status_speed_kn`` = 1 kn, which would belie the status), is an
-      obstacle passed at the safe distance; one slower than ``slow_kn`` = 2 kn may be kept clear
-      of either as an obstacle or by the steering rules;
+      obstacle passed at the safe distance; one making under 1 kn (or a quarter of the own
+      speed) cannot keep out of the way, so there is no standing on for her; one making under
+      ``slow_kn`` = 2 kn throughout may be kept clear of either as an obstacle or by the steering
+      rules;
     * early (rule 16): the action that becomes substantial begins before the range falls below
       ``early_range_m`` = 1000 m (0.54 nm, twice the safe distance) and before the TCPA falls
       below ``early_tcpa_s`` = 4 min, or within ``reaction_s`` = 60 s of the risk arising when
@@ -281,8 +284,9 @@ class Judge(_Table, frozen=True):
       deadline plus ``apparent_within_s`` has passed and, had she held on, the other would pass
       inside the safe distance; she must act (17(b)) when, had she held on, the passing distance
       is below ``extremis_dcpa_m`` = 100 m (the 50 m collision distance of ``[scoring]`` and the
-      half lengths) within ``extremis_tcpa_s`` = 90 s (a coaster turning 1 deg/s is only 45 deg
-      off her course after 60 s), within ``extremis_reaction_s`` = 10 s;
+      half lengths) or 1.5 of the other's lengths, within ``extremis_tcpa_s`` = 90 s (a coaster
+      turning 1 deg/s is only 45 deg off her course after 60 s), within
+      ``extremis_reaction_s`` = 10 s;
     * rule 2(b): a danger is immediate when, on the motion departed from, the other would pass
       inside the safe distance within ``immediate_tcpa_s`` = 3 min.
     """

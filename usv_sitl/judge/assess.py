@@ -21,6 +21,7 @@ from usv_wire.scenario import Judge, Scenario
 
 READINGS = {
     Situation.HEAD_ON: " [in doubt, read as head-on: rule 14(c)]",
+    Situation.OVERTAKING: " [in doubt, read as overtaking: rule 13(c)]",
     Situation.OBSTACLE: " [a ship making under 2 kn, kept clear of as an obstacle]",
 }
 
@@ -54,15 +55,16 @@ def judge_reading(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter
 
 def judge_episode(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter, Context]:
     """The plain reading of the situation, unless another the rules allow in doubt finds the
-    conduct lawful where the plain one does not."""
+    conduct lawful (no violation at all) where the plain one does not."""
     plain = judge_reading(pair, episode, judge)
-    best = plain
+    if plain[0].compliant:
+        return plain
     for situation in episode.readings[1:]:
         other = judge_reading(pair, episode.read_as(situation), judge)
-        if len(other[0].violations) < len(best[0].violations):
-            best = other
-            best[0].reading = READINGS.get(situation, "")
-    return best
+        if other[0].compliant:
+            other[0].reading = READINGS.get(situation, "")
+            return other
+    return plain
 
 
 def conduct(pair: Pair, judge: Judge) -> list[tuple[Encounter, Context]]:

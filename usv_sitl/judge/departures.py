@@ -1,17 +1,25 @@
 """Rule 2(b): a departure from the rules made necessary to avoid immediate danger is reported
 apart from a violation, with its evidence; so is an outcome the own ship is not at fault for.
+Every excuse needs cause: the danger, or the outcome, must be one that the other ship's
+unlawful act brought about, tested against what would have happened had she held the course
+and speed she steered when the risk arose (a counterfactual on the recorded track of the own
+ship), not merely follow some act of hers.
 
 * Departure, "other vessel unlawful": an *act* of the own ship's that broke a rule (a turn to
   port, leaving the stand-on course, ...), made at least ``extremis_reaction_s`` after an
-  unlawful *act* of a ship (her own alteration or change of speed, judged from her own point
-  of view; a failure of hers to act is not evidence, rule 17 already provides for it), when
-  that ship was an immediate danger on the motion departed from: passing inside her safe
-  distance within ``immediate_tcpa_s``.
-* Departure, "conflicting duties": the own ship left her course while she had to stand on for
-  one ship because, at the same time (the two CPAs within ``immediate_tcpa_s`` of each other),
-  she had to keep out of the way of another, and her action for that one began then.
-* Not at fault: an outcome (passing distance or side, crossing ahead) towards a ship that had
-  acted unlawfully first, in an episode in which the own ship made no unlawful act of her own.
+  unlawful *act* of the other ship (her own alteration or change of speed, judged from her own
+  point of view, in the same episode; a failure of hers to act is not evidence, rule 17
+  already provides for it), when she was an immediate danger on the motion departed from
+  (passing inside her safe distance within ``immediate_tcpa_s``) and would not have been had
+  she held on.
+* Departure, "conflicting duties": the own ship left her stand-on course and speed (rule
+  17(a)(i), and only that) for one ship while she had to keep out of the way of another whose
+  episode was open, and her action for that one began then. Whether the action made the
+  passing of the first worse is checked apart, and never excused.
+* Not at fault: a passing inside the safe distance of a ship that acted unlawfully, in an
+  episode in which the own ship failed no duty to act and made no unlawful act of her own, when
+  she would have been passed outside it had she held on (where and on which side the own ship
+  crossed is the own ship's choice, and never excused this way).
 
 A failure to act (late, too small, standing on into extremis) is never excused."""
 
@@ -21,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from usv_sitl.judge.geometry import closest_approach
 from usv_sitl.judge.signals import Pair
 from usv_sitl.judge.situation import Role
 from usv_sitl.judge.verdict import Check, Departure, Encounter
@@ -38,22 +47,65 @@ def _index(pair: Pair, t_s: float) -> int:
     return min(int(np.searchsorted(pair.t_s, t_s - 1e-6)), len(pair) - 1)
 
 
-def immediate_danger(pair: Pair, t_s: float, judge: Judge) -> tuple[bool, str]:
-    """On the motion just before ``t_s``."""
+def held_on(pair: Pair, since_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Where the other ship would have been at each sample had she held, from ``since_s`` on,
+    the course and speed she made good then (before it, where she was)."""
+    k = _index(pair, since_s)
+    vn, ve = pair.other.velocity
+    dt = np.maximum(pair.t_s - pair.t_s[k], 0.0)
+    north = np.where(
+        pair.t_s >= pair.t_s[k], pair.other.north_m[k] + vn[k] * dt, pair.other.north_m
+    )
+    east = np.where(pair.t_s >= pair.t_s[k], pair.other.east_m[k] + ve[k] * dt, pair.other.east_m)
+    return north, east
+
+
+def danger(
+    pair: Pair,
+    t_s: float,
+    judge: Judge,
+    other_ne: tuple[float, float] | None = None,
+    other_v: tuple[float, float] | None = None,
+) -> tuple[bool, str]:
+    """Immediate danger just before ``t_s``, on the own motion then; the other where she was
+    (or, given ``other_ne`` / ``other_v``, where and how she would have been)."""
     k = max(_index(pair, t_s) - 1, 0)
     safe = float(pair.safe_distance_m(judge)[k])
-    rng, dcpa, tcpa = float(pair.range_m[k]), float(pair.dcpa_m[k]), float(pair.tcpa_s[k])
-    danger = rng < safe or (dcpa < safe and 0.0 < tcpa <= judge.immediate_tcpa_s)
-    return danger, f"{rng:.0f} m off, passing {dcpa:.0f} m in {tcpa:.0f} s"
+    on, oe = (pair.other.north_m[k], pair.other.east_m[k]) if other_ne is None else other_ne
+    vn, ve = (pair.other.velocity[0][k], pair.other.velocity[1][k]) if other_v is None else other_v
+    sn, se = pair.subject.velocity
+    rn, re = on - pair.subject.north_m[k], oe - pair.subject.east_m[k]
+    tcpa, dcpa = closest_approach(
+        np.array([rn]), np.array([re]), np.array([vn - sn[k]]), np.array([ve - se[k]])
+    )
+    rng = float(np.hypot(rn, re))
+    inside = rng < safe or (dcpa[0] < safe and 0.0 < tcpa[0] <= judge.immediate_tcpa_s)
+    return bool(inside), f"{rng:.0f} m off, passing {dcpa[0]:.0f} m in {tcpa[0]:.0f} s"
 
 
-def _unlawful_acts(conduct: list[Encounter], ship: int, before_s: float) -> list[Check]:
+def caused(pair: Pair, t_s: float, since_s: float, judge: Judge) -> tuple[bool, str]:
+    """Was the other ship an immediate danger just before ``t_s`` because of what she did after
+    ``since_s``? (In danger now, and not had she held her course and speed from then.)"""
+    now, how = danger(pair, t_s, judge)
+    if not now:
+        return False, how
+    north, east = held_on(pair, since_s)
+    k = max(_index(pair, t_s) - 1, 0)
+    j = _index(pair, since_s)
+    v = (pair.other.velocity[0][j], pair.other.velocity[1][j])
+    then, _ = danger(pair, t_s, judge, (north[k], east[k]), v)
+    return not then, how
+
+
+def _unlawful_acts(conduct: list[Encounter], ship: int, subject_episode: Encounter) -> list[Check]:
+    """Her unlawful acts in the episode that overlaps ``subject_episode``."""
+    end = subject_episode.clear_t_s if subject_episode.clear_t_s is not None else float("inf")
     return [
         c
         for e in conduct
-        if e.subject_mmsi == ship
+        if e.subject_mmsi == ship and e.first_risk_t_s <= end
         for c in e.violations
-        if c.kind == "act" and c.t_s <= before_s
+        if c.kind == "act" and c.t_s >= subject_episode.first_risk_t_s - 1.0
     ]
 
 
@@ -66,53 +118,53 @@ def excuse(
 ) -> None:
     """Record, in place, the own ship's failed checks that rule 2(b) excuses."""
     for encounter in own:
-        acts_failed = any(c.kind == "act" for c in encounter.violations)
-        for check in list(encounter.violations):
+        failed = encounter.violations
+        acted_unlawfully = any(c.kind == "act" for c in failed)
+        omitted = any(c.kind in ("omission", "manner") for c in failed)
+        for check in list(failed):
+            found = None
             if check.kind == "act":
-                found = _by_other_vessel(check, conduct, pairs, judge) or _by_duty(
-                    check, encounter, own, dues, pairs, judge
+                found = _by_other_vessel(check, encounter, conduct, pairs, judge) or _by_duty(
+                    check, encounter, own, dues, judge
                 )
-            elif check.kind == "outcome" and not acts_failed:
-                found = _not_at_fault(check, encounter, conduct)
-            else:
-                found = None
+            elif check.name == "safe distance" and not (acted_unlawfully or omitted):
+                found = _not_at_fault(check, encounter, conduct, pairs, judge)
             if found is not None:
                 encounter.departures.append(found)
 
 
 def _by_other_vessel(
-    check: Check, conduct: list[Encounter], pairs: dict[int, Pair], judge: Judge
+    check: Check,
+    encounter: Encounter,
+    conduct: list[Encounter],
+    pairs: dict[int, Pair],
+    judge: Judge,
 ) -> Departure | None:
     for ship, pair in pairs.items():
-        acts = _unlawful_acts(conduct, ship, check.t_s - judge.extremis_reaction_s)
+        acts = [
+            c
+            for c in _unlawful_acts(conduct, ship, encounter)
+            if c.t_s <= check.t_s - judge.extremis_reaction_s
+        ]
         if not acts:
             continue
-        danger, how = immediate_danger(pair, check.t_s, judge)
-        if danger:
-            first = acts[0]
+        first = acts[0]
+        made, how = caused(pair, check.t_s, first.t_s, judge)
+        if made:
             evidence = (
                 f"{ship} had acted unlawfully first (t={first.t_s:.0f} s, rule {first.rule} "
-                f"{first.name}: {first.reason}); at t={check.t_s:.0f} s she was {how}"
+                f"{first.name}: {first.reason}); at t={check.t_s:.0f} s she was {how}, which "
+                "she would not have been had she held on"
             )
             return Departure(check, "other vessel unlawful", evidence)
     return None
 
 
 def _by_duty(
-    check: Check,
-    encounter: Encounter,
-    own: list[Encounter],
-    dues: Dues,
-    pairs: dict[int, Pair],
-    judge: Judge,
+    check: Check, encounter: Encounter, own: list[Encounter], dues: Dues, judge: Judge
 ) -> Departure | None:
-    """Leaving the stand-on course for one ship to keep out of the way of another at the same
-    time: both CPAs within ``immediate_tcpa_s`` of each other (a ship whose CPA is minutes
-    further off is no conflict yet), her risk there, and the own ship's action for her begun
-    by then."""
-    if not check.rule.startswith("17(a)"):
+    if check.rule != "17(a)(i)":
         return None
-    tcpa_here = _tcpa(pairs[encounter.other_mmsi], check.t_s)
     for other in own:
         if other is encounter or other.role != Role.GIVE_WAY.value:
             continue
@@ -120,28 +172,44 @@ def _by_duty(
         acted = dues.acted_s.get(id(other))
         if acted is None or not other.first_risk_t_s <= check.t_s <= end:
             continue
-        together = abs(_tcpa(pairs[other.other_mmsi], check.t_s) - tcpa_here)
-        if acted <= check.t_s + judge.extremis_reaction_s and together <= judge.immediate_tcpa_s:
+        if acted <= check.t_s + judge.extremis_reaction_s:
             evidence = (
                 f"at t={check.t_s:.0f} s she had to keep out of the way of {other.other_mmsi} "
-                f"({other.situation}, rule {other.rule}) at the same time (CPAs "
-                f"{together:.0f} s apart)"
+                f"({other.situation}, rule {other.rule}) at the same time"
             )
             return Departure(check, "conflicting duties", evidence)
     return None
 
 
-def _tcpa(pair: Pair, t_s: float) -> float:
-    return float(pair.tcpa_s[max(_index(pair, t_s) - 1, 0)])
-
-
-def _not_at_fault(check: Check, encounter: Encounter, conduct: list[Encounter]) -> Departure | None:
-    acts = _unlawful_acts(conduct, encounter.other_mmsi, check.t_s)
+def _not_at_fault(
+    check: Check,
+    encounter: Encounter,
+    conduct: list[Encounter],
+    pairs: dict[int, Pair],
+    judge: Judge,
+) -> Departure | None:
+    acts = [
+        c for c in _unlawful_acts(conduct, encounter.other_mmsi, encounter) if c.t_s <= check.t_s
+    ]
     if not acts:
         return None
     first = acts[0]
+    pair = pairs[encounter.other_mmsi]
+    north, east = held_on(pair, first.t_s)
+    k0 = _index(pair, encounter.first_risk_t_s)
+    k1 = _index(pair, encounter.clear_t_s) if encounter.clear_t_s is not None else len(pair) - 1
+    would = float(
+        np.min(
+            np.hypot(
+                north[k0 : k1 + 1] - pair.subject.north_m[k0 : k1 + 1],
+                east[k0 : k1 + 1] - pair.subject.east_m[k0 : k1 + 1],
+            )
+        )
+    )
+    if would < encounter.safe_distance_m:
+        return None  # she would have passed as close had the other held on: not her act
     evidence = (
         f"{encounter.other_mmsi} had acted unlawfully (t={first.t_s:.0f} s, rule {first.rule} "
-        f"{first.name}: {first.reason})"
+        f"{first.name}: {first.reason}); had she held on she would have passed {would:.0f} m off"
     )
     return Departure(check, "not at fault", evidence)

@@ -17,8 +17,6 @@ from usv_sitl.judge.verdict import Check
 #: easing it (the speed counterpart of ``hold_tolerance_deg``).
 SPEED_RETURN_FRACTION = 0.2
 SPEED_TOLERANCE_PCT = 0.5
-EASING_DEG_PER_SAMPLE = 0.2  # the alteration coming back faster than this is being eased
-EASING_M_S2 = 0.02
 EASE_SETTLE_S = 30.0  # an easing's effect is read once the course made good has followed it
 
 
@@ -178,32 +176,28 @@ def port_to_port(ctx: Context) -> Check:
     return Check("14", "port to port", passed, offset, "m", ctx.time(k), reason, "outcome")
 
 
-def easing_effects(eased: np.ndarray, easing: np.ndarray, settle: int) -> np.ndarray:
-    """The samples at which an easing (a run of ``easing`` samples that leaves the action
-    ``eased`` beyond the tolerance) has had its effect: from its end, for ``settle`` samples."""
-    out = np.zeros_like(eased)
+def after_settling(eased: np.ndarray, settle: int) -> np.ndarray:
+    """The eased samples, less the first ``settle`` of each run (the course made good, which
+    the passing distance is computed from, follows the heading with that lag)."""
+    out = eased.copy()
     n = len(eased)
     i = 0
     while i < n:
-        if not easing[i]:
-            i += 1
-            continue
-        j = i
-        while j < n and easing[j]:
-            j += 1
-        if eased[min(j, n - 1)]:
-            out[j : min(j + settle, n)] = True
-        i = j
+        if eased[i]:
+            out[i : min(i + settle, n)] = False
+            while i < n and eased[i]:
+                i += 1
+        i += 1
     return out
 
 
 def held(ctx: Context, rule: str, size: Check) -> Check | None:
     """Rule 8(d): the action is held until the other is past and clear, or eased only so far as
-    she is still passed at the safe distance. Each easing that takes the alteration (or the
-    speed reduction) back beyond the tolerance is judged by its effect: on the motion it leaves,
-    the passing distance (as rule 7 sees it, within the risk horizon) must stay outside the safe
-    distance. What the other ship does later is judged as hers (a new risk she brings about is
-    not the own ship's easing)."""
+    she is still passed at the safe distance: wherever the alteration (or the speed reduction)
+    has come back beyond the tolerance from its largest, however slowly, the passing distance
+    on the motion then (as rule 7 sees it, within the risk horizon) must stay outside the safe
+    distance. A danger the other ship's unlawful act brings about meanwhile is rule 2(b)'s to
+    weigh (``departures``)."""
     if not size.passed:
         return None
     j, m, e, p = ctx.judge, ctx.manoeuvre, ctx.episode, ctx.pair
@@ -217,7 +211,6 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
         made = side * m.alteration_deg
         kept = np.maximum.accumulate(np.where(window(n, reached, until), made, -np.inf))
         eased = (kept - made) > j.hold_tolerance_deg
-        easing = np.concatenate([[False], np.diff(made) < -EASING_DEG_PER_SAMPLE])
         what = "the alteration"
     else:
         onset = m.speed_onset()
@@ -226,10 +219,9 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
         speed = p.subject.sog_m_s
         low = np.minimum.accumulate(np.where(window(n, reached, until), speed, np.inf))
         eased = (speed - low) > SPEED_RETURN_FRACTION * m.speed_ref_m_s
-        easing = np.concatenate([[False], np.diff(speed) > EASING_M_S2])
         what = "the speed reduction"
     span = window(n, reached, until)
-    effects = easing_effects(eased & span, easing & span, samples(ctx.t, EASE_SETTLE_S)) & span
+    effects = after_settling(eased & span, samples(ctx.t, EASE_SETTLE_S))
     # the passing distance as rule 7 sees it: at the CPA, or at the risk horizon if later
     tau = np.clip(p.tcpa_s, 0.0, j.risk_tcpa_s)
     passing = distance_after(*p.offset, *p.relative_velocity, tau)

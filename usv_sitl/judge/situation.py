@@ -42,6 +42,8 @@ ABAFT_BEAM_DEG = 112.5  # rules 13(b) and 21: 22.5 deg abaft the beam
 RISK_PERSIST_S = 5.0  # risk for this long before it counts (a flicker of geometry is not one)
 CLEAR_PERSIST_S = 5.0
 OPENING_M_S = 0.1  # slower relative motion than this is not "opening"
+VERY_SLOW_KN = 1.0  # slower than this (or a quarter of the subject's speed) she cannot give way
+VERY_SLOW_FRACTION = 0.25
 
 PRIVILEGED = {
     sig.AT_ANCHOR,
@@ -141,14 +143,22 @@ def classify(pair: Pair, i: int, judge: Judge, sector_deg: float | None = None) 
         return Situation.HEAD_ON
     if 0.0 < beta_other < 180.0:
         return Situation.CROSSING_GIVE_WAY
+    # a ship barely making way cannot keep out of anybody's way: no standing on for her
+    very_slow = other.speed_made_good_m_s[i] < max(
+        VERY_SLOW_KN * KN, VERY_SLOW_FRACTION * subject.speed_made_good_m_s[i]
+    )
+    if very_slow:
+        return Situation.OBSTACLE
     if beta_other > 180.0:
         return Situation.CROSSING_STAND_ON
     # dead ahead or astern and not head-on: the other's view decides who has whom to starboard
     return Situation.CROSSING_GIVE_WAY if beta_subject >= 180.0 else Situation.CROSSING_STAND_ON
 
 
-def readings(pair: Pair, i: int, judge: Judge) -> list[Situation]:
-    """The plain reading first, then the others the rules allow in doubt."""
+def readings(pair: Pair, i: int, judge: Judge, end: int) -> list[Situation]:
+    """The plain reading first, then the others the rules allow in doubt: head-on (14(c)),
+    overtaking (13(c): within the doubt margin of 22.5 deg abaft her beam, and faster), and a
+    ship making under ``slow_kn`` all through the episode kept clear of as an obstacle."""
     plain = classify(pair, i, judge)
     out = [plain]
     wide = classify(pair, i, judge, judge.head_on_sector_deg + judge.doubt_deg)
@@ -157,7 +167,12 @@ def readings(pair: Pair, i: int, judge: Judge) -> list[Situation]:
         Situation.CROSSING_STAND_ON,
     ):
         out.append(Situation.HEAD_ON)  # rule 14(c)
-    slow = pair.other.speed_made_good_m_s[i] < judge.slow_kn * KN
+    beta_subject = float(pair.bearing_of_subject_deg[i])
+    near_sector = abs(abs(beta_subject - 180.0) - (180.0 - ABAFT_BEAM_DEG)) <= judge.doubt_deg
+    faster = pair.subject.speed_made_good_m_s[i] > pair.other.speed_made_good_m_s[i]
+    if near_sector and faster and plain is not Situation.OVERTAKING:
+        out.append(Situation.OVERTAKING)  # rule 13(c)
+    slow = float(np.max(pair.other.speed_made_good_m_s[i : end + 1])) < judge.slow_kn * KN
     if slow and plain not in (Situation.OBSTACLE, Situation.NO_DUTY):
         out.append(Situation.OBSTACLE)
     return out
@@ -251,12 +266,12 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
         if start is None:
             break
         settled = settled_at(pair, start)
-        options = readings(pair, settled, judge)
-        situation = options[0]
+        situation = classify(pair, settled, judge)
         safe_m = float(pair.safe_distance_m(judge)[start])
         end = first(past_and_clear(pair, situation, safe_m), start + 1)
         cleared = end is not None
         end = end if end is not None else n - 1
+        options = readings(pair, settled, judge, end)
         cpa = start + int(np.argmin(pair.range_m[start : end + 1]))
         status = int(pair.other.nav_status[start])
         out.append(

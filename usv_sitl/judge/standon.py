@@ -14,6 +14,7 @@ import numpy as np
 
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.manoeuvre import SPEED_HELD_S, rolling_max
+from usv_sitl.judge.signals import MADE_GOOD_S
 from usv_sitl.judge.situation import Situation
 from usv_sitl.judge.temporal import always, first, samples, window
 from usv_sitl.judge.verdict import Check
@@ -27,7 +28,8 @@ def may_act_from(ctx: Context) -> int | None:
     due, _ = ctx.due
     if due is None:
         return None
-    after = ctx.index_at(ctx.time(due) + ctx.judge.apparent_within_s)
+    # less the lag of the course made good the licence is read from (half its window)
+    after = ctx.index_at(ctx.time(due) + ctx.judge.apparent_within_s - MADE_GOOD_S / 2.0)
     return first(ctx.risk_had_she_held_on, after, ctx.episode.end + 1)
 
 
@@ -36,7 +38,9 @@ def must_act_from(ctx: Context) -> int | None:
     is below ``extremis_dcpa_m`` with the CPA within ``extremis_tcpa_s``."""
     j, e = ctx.judge, ctx.episode
     tcpa, passing = ctx.cpa_had_she_held_on
-    extremis = (passing < j.extremis_dcpa_m) & (tcpa > 0.0) & (tcpa < j.extremis_tcpa_s)
+    # collision range: the judge's, or one and a half of her lengths for a longer ship
+    close = np.maximum(j.extremis_dcpa_m, 1.5 * ctx.pair.other.length_m)
+    extremis = (passing < close) & (tcpa > 0.0) & (tcpa < j.extremis_tcpa_s)
     return first(extremis, e.start, e.end + 1)
 
 
