@@ -98,9 +98,7 @@ class World:
         return stepper
 
     def _own_ship(self, own: OwnShip, index: int, rng: np.random.Generator) -> Vessel:
-        stepper = self._stepper(
-            own.hull, own.position_m, own.heading_deg, own.start_speed_m_s, rng
-        )
+        stepper = self._stepper(own.hull, own.position_m, own.heading_deg, own.start_speed_m_s, rng)
         system_id = own.system_id or index
         params = rover_params(own.speed_m_s, system_id, stepper.params.max_speed_m_s)
         lat, lon = self.frame.to_geodetic(own.position_m[0], own.position_m[1])

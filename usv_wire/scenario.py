@@ -182,6 +182,7 @@ class StandOn(_Table, frozen=True):
 
     act_tcpa_s: Positive = 150.0
     give_way_time_s: NonNeg = 130.0
+    max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=180.0)] = 150.0
     hold_s: NonNeg = 60.0
     review_s: NonNeg = 30.0
     act_dcpa_m: Positive = 400.0

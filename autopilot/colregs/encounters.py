@@ -33,6 +33,9 @@ SPEED_EASE_M_S = 0.05
 #: distance for this long (hysteresis: the turn back to the path must not re-open it).
 RECLEAR_S = 120.0
 OPENING_M_S = 0.1  # slower relative motion than this is not opening
+STOPPED_KN = 1.0
+STOPPED_S = 20.0
+KN = 1852.0 / 3600.0
 
 
 @dataclass
@@ -59,6 +62,7 @@ class Encounter:
     eased_s: float = -math.inf
     acting: str = ""
     clear_since_s: float | None = None
+    slow_since_s: float | None = None
     notes: list[str] = field(default_factory=list)
 
     def alteration_rad(self, course_rad: float) -> float:
@@ -144,6 +148,19 @@ class EncounterBook:
                 )
         return None
 
+    def stopped(self, t_s: float, e: Encounter, c: Contact) -> None:
+        """A ship in hand that has stopped (under ``STOPPED_KN`` for ``STOPPED_S``) is an
+        obstacle from then on: the steering rules are between vessels making way."""
+        if e.situation is Situation.OBSTACLE:
+            return
+        if c.speed_m_s >= STOPPED_KN * KN:
+            e.slow_since_s = None
+            return
+        e.slow_since_s = e.slow_since_s if e.slow_since_s is not None else t_s
+        if t_s - e.slow_since_s >= STOPPED_S:
+            e.notes.append(f"t={t_s:.0f} s: she has stopped: {e.situation.label} -> obstacle")
+            e.situation = Situation.OBSTACLE
+
     def recently_cleared(self, mmsi: int, t_s: float) -> bool:
         return t_s - self.cleared_s.get(mmsi, -math.inf) < RECLEAR_S
 
@@ -220,6 +237,7 @@ class EncounterBook:
                     e.situation = self.situation(c, motion)
                     e.reference_rad, e.reference_speed_m_s = motion.course_rad, motion.speed_m_s
                     e.notes.append(f"classified again on the settled course at t={t_s:.0f} s")
+            self.stopped(t_s, e, c)
             if self.past_and_clear(e, c, own_ne, motion, planned_v):
                 e.clear_since_s = e.clear_since_s if e.clear_since_s is not None else t_s
                 if t_s - e.clear_since_s >= CLEAR_S:

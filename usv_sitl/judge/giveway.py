@@ -9,7 +9,7 @@ import numpy as np
 
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.geometry import distance_after, to_body
-from usv_sitl.judge.situation import Situation
+from usv_sitl.judge.situation import KN, VERY_SLOW_KN, Situation
 from usv_sitl.judge.temporal import always, samples, window
 from usv_sitl.judge.verdict import Check
 
@@ -126,9 +126,21 @@ def readily_apparent(ctx: Context, size: Check) -> Check | None:
     return Check("8(b)", "readily apparent", passed, margin, "s", ctx.time(began), reason, "manner")
 
 
+def making_way(ctx: Context) -> np.ndarray:
+    """Samples at which the other ship makes way: the side rules of 14 and 15 are between
+    vessels under way; once she has stopped she is an obstacle (her stopping, if unlawful, is
+    hers to answer for)."""
+    return ctx.pair.other.speed_made_good_m_s >= VERY_SLOW_KN * KN
+
+
 def no_alteration_to_port(ctx: Context, rule: str) -> Check:
     j, m = ctx.judge, ctx.manoeuvre
-    r = always(m.alteration_deg + j.port_tolerance_deg, ctx.span)
+    r = always(m.alteration_deg + j.port_tolerance_deg, ctx.span & making_way(ctx))
+    if r is None:
+        reason = "she was not making way"
+        return Check(
+            rule, "no alteration to port", True, None, "deg", ctx.time(ctx.episode.end), reason
+        )
     assert r is not None
     at = r.first_breach if r.first_breach is not None else r.worst
     port = -float(m.alteration_deg[r.worst])
@@ -157,6 +169,9 @@ def not_crossing_ahead(ctx: Context) -> Check:
             "15", "not crossing ahead", True, closest, "m", ctx.time(e.end), reason, "outcome"
         )
     k = e.start + int(flips[0])
+    if not making_way(ctx)[k]:
+        reason = "crossed her course line when she had stopped"
+        return Check("15", "not crossing ahead", True, None, "m", ctx.time(k), reason, "outcome")
     along = float(ahead[k])
     passed = along < 0.0
     reason = f"crossed her course line {abs(along):.0f} m {'astern' if passed else 'ahead'} of her"

@@ -97,14 +97,19 @@ class Manoeuvre:
 
 def _settled(heading: np.ndarray, i: int, n: int) -> bool:
     if i < n:
-        return i == 0
+        return False  # not enough of the record before it to tell
     window = wrap180(heading[i - n : i + 1] - heading[i])
     return bool(np.max(np.abs(window)) <= SETTLED_DEG)
 
 
-def settled_reference(t_s: np.ndarray, heading: np.ndarray, start: int) -> int:
+def settled_reference(t_s: np.ndarray, heading: np.ndarray, speed: np.ndarray, start: int) -> int:
+    """The last sample at or before ``start`` at which her course was settled, looking back no
+    further than ``LOOK_BACK_S`` nor to before she was under way (making 60 % of her speed at
+    ``start``); ``start`` itself if there is none."""
     n = samples(t_s, SETTLED_S)
     for i in range(start, max(start - samples(t_s, LOOK_BACK_S), -1), -1):
+        if speed[i] < 0.6 * speed[start]:
+            break
         if _settled(heading, i, n):
             return i
     return start
@@ -114,10 +119,18 @@ def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> 
     """``settle``: measure from the settled course before first risk (give-way vessels); a
     stand-on vessel is measured from her course at first risk itself."""
     s = pair.subject
-    ref = settled_reference(s.t_s, s.heading_deg, episode.ref) if settle else episode.ref
+    under_way_late = episode.ref > episode.start  # getting under way: nothing to look back to
+    look_back = settle and not under_way_late
+    ref = (
+        settled_reference(s.t_s, s.heading_deg, s.sog_m_s, episode.ref)
+        if look_back
+        else episode.ref
+    )
     heading_ref = float(s.heading_deg[ref])
     speed_ref = float(s.sog_m_s[ref])
-    alteration = wrap180(s.heading_deg - heading_ref)
+    # unwrapped, so that a turn to starboard past 180 deg stays a turn to starboard
+    unwrapped = np.degrees(np.unwrap(np.radians(s.heading_deg)))
+    alteration = np.round(unwrapped - unwrapped[ref], 6)  # degrees, free of unwrap's dust
     course_start = first(np.abs(alteration) > ACTION_DEG, ref, episode.end + 1)
     held_n = samples(s.t_s, SPEED_HELD_S)
     lost = sustained(s.sog_m_s < (1.0 - ACTION_SPEED_FRACTION) * speed_ref, held_n)

@@ -233,14 +233,15 @@ def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarra
 
 GETTING_UNDER_WAY = 0.6  # below this fraction of the speed she soon makes, she is not yet going
 SETTLE_WITHIN_S = 120.0
-STEADY_S = 20.0
+STEADY_S = 3.0
 
 
 def settled_at(pair: Pair, start: int) -> int:
     """Where the subject's course is first established, from first risk on: a ship still
     getting under way when the risk arises (well below the speed she makes within two minutes)
-    has no course yet; her situation is the one her course, once steady, puts her in. Otherwise
-    the first risk itself."""
+    has no course yet; her course is the one she steadies on once she is making way (at
+    ``GETTING_UNDER_WAY`` of that speed, her heading steady for ``STEADY_S``). Otherwise the
+    first risk itself."""
     s, t = pair.subject, pair.t_s
     soon = samples(t, SETTLE_WITHIN_S)
     later = float(np.max(s.sog_m_s[start : start + soon + 1]))
@@ -248,9 +249,10 @@ def settled_at(pair: Pair, start: int) -> int:
         return start
     steady = samples(t, STEADY_S)
     for i in range(start, min(start + soon, len(t) - steady)):
+        if s.sog_m_s[i] < GETTING_UNDER_WAY * later:
+            continue
         heading = wrap180(s.heading_deg[i : i + steady + 1] - s.heading_deg[i])
-        speed = s.sog_m_s[i : i + steady + 1]
-        if np.max(np.abs(heading)) <= 3.0 and np.ptp(speed) <= 0.1 * max(float(speed.max()), 0.1):
+        if np.max(np.abs(heading)) <= 3.0:
             return i
     return start
 

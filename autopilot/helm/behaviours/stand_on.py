@@ -85,6 +85,7 @@ class StandOn:
         size = np.abs(alteration) if e.side == 0.0 else e.side * alteration
         slow = s.speed_m_s <= 0.45 * ctx.planned_speed_m_s + 1e-6
         veto = ~((size >= math.radians(st.min_alteration_deg) - 1e-6) | slow)
+        veto |= np.abs(alteration) > math.radians(st.max_alteration_deg)  # no round turns
         if e.situation is Situation.CROSSING_STAND_ON:  # 17(c)
             veto |= alteration < -SIDE_TOLERANCE_RAD
         passing = ctx.predictions[e.mmsi].passing_m
