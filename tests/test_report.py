@@ -19,12 +19,14 @@ def course_lines(fig) -> dict[str, Line2D]:
 
 
 def largest_course_gap_deg(fig) -> float:
-    """Commanded (a step held from each decision on) against actual, at every truth sample."""
+    """Commanded (a step held from each decision on) against actual, at every truth sample at
+    which a course over ground is drawn (none is while the ship is stopped)."""
     lines = course_lines(fig)
     actual_t, actual = (np.asarray(a, float) for a in lines["course over ground"].get_data())
     cmd_t, cmd = (np.asarray(a, float) for a in lines["commanded course"].get_data())
     held = np.searchsorted(cmd_t, actual_t, side="right") - 1
-    ok = held >= 0
+    ok = (held >= 0) & np.isfinite(actual)
+    assert np.count_nonzero(ok) > len(actual) // 2  # most of the run is drawn
     return float(np.max(np.abs(cmd[held[ok]] - actual[ok])))
 
 

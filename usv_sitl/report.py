@@ -21,6 +21,7 @@ from usv_wire.scenario import Scenario
 
 TIME_MARK_S = 300.0
 ZOOM_HALF_S = 240.0
+COURSE_MIN_SPEED_M_S = 0.5  # about 1 kn: below it a course over ground is drift, not a course
 
 
 def _label(scenario: Scenario, mmsi: int) -> str:
@@ -224,12 +225,15 @@ def _courses(ax: Axes, rec: Record) -> None:
     """Commanded against actual course and speed, both courses on one branch (the commanded
     one unwrapped against the actual one, see :func:`unwrapped_against`)."""
     own = rec.truth[rec.own_mmsi]
-    own_t = np.asarray(own["t_s"], dtype=float)
-    cog = unwrapped(own["cog_deg"])
+    t = np.asarray(own["t_s"], dtype=float)
+    moving = np.asarray(own["sog_m_s"], dtype=float) >= COURSE_MIN_SPEED_M_S
+    own_t, cog = t[moving], unwrapped(np.asarray(own["cog_deg"], dtype=float)[moving])
+    cog_drawn = np.full(len(t), np.nan)  # no course over ground drawn while stopped
+    cog_drawn[moving] = cog
     speed = ax.twinx()
     ax.set_label("course")
     speed.set_label("speed")
-    ax.plot(own_t, cog, color="tab:blue", lw=1, label="course over ground")
+    ax.plot(t, cog_drawn, color="tab:blue", lw=1, label="course over ground")
     if rec.decisions:
         dt = [d["t_s"] for d in rec.decisions]
         ax.step(
@@ -249,7 +253,7 @@ def _courses(ax: Axes, rec: Record) -> None:
             ls="--",
             label="commanded speed",
         )
-    speed.plot(own_t, own["sog_m_s"], color="tab:orange", lw=1, label="speed over ground")
+    speed.plot(t, own["sog_m_s"], color="tab:orange", lw=1, label="speed over ground")
     ax.set_ylabel("course (deg)")
     speed.set_ylabel("speed (m/s)")
     ax.set_xlabel("t (s)")
