@@ -248,6 +248,33 @@ def test_a_stand_on_turning_into_an_overtaker_that_would_pass_clear_fails(tmp_pa
     ) in failed(e)
 
 
+def ramp(start_s: float, seconds: float, start: float, end: float):
+    """A speed going from ``start`` to ``end`` over ``seconds`` from ``start_s`` on."""
+    return lambda t: start + (end - start) * min(max((t - start_s) / seconds, 0.0), 1.0)
+
+
+def test_arriving_ahead_of_a_slower_ship_is_judged_from_where_she_lies_stopped(tmp_path):
+    """The own ship, 5 m/s, draws away from a 3 m/s ship astern and slows to a stop at her
+    destination from t = 100 s over a minute: the risk arises as she slows (below 3 m/s at
+    t = 124 s), the other then overtaking her at 30 m. Slowing down to arrive began before any
+    risk and is no stand-on vessel's change of speed; lying stopped, she keeps her speed, and
+    her head falling off 10 deg (from t = 200 s) is no change of course."""
+    arriving = own(steps(0.0, (200, 10.0)), ramp(100.0, 60.0, 5.0, 0.0))
+    e, _ = judged(tmp_path, [arriving, Ship(TARGET, (-600.0, 30.0), steps(0.0), steps(3.0))])
+    assert e.situation == "being-overtaken", e.verdict()
+    assert not any(c.rule == "17(a)(i)" for c in e.violations), show(e)
+
+
+def test_a_stand_on_slowing_down_once_at_risk_fails_17ai(tmp_path):
+    """The same ship overtaken at 2 m/s by one at 4 m/s 800 m astern (risk from the start, the
+    overtaker's action due at once), stopping at t = 20 s over half a minute: a change of speed
+    before the overtaker has been given her minute to act (17(a)(ii) from t = 45 s)."""
+    stopping = own(steps(0.0), ramp(20.0, 30.0, 2.0, 0.0))
+    e, _ = judged(tmp_path, [stopping, Ship(TARGET, (-800.0, 30.0), steps(0.0), steps(4.0))])
+    assert e.situation == "being-overtaken", e.verdict()
+    assert ("17(a)(i)", "keep speed") in failed(e), show(e)
+
+
 @pytest.mark.parametrize("her_turn_at", [None, 280.0])
 def test_a_large_port_turn_for_a_ship_on_the_port_side_fails_17c(tmp_path, her_turn_at):
     theirs = steps(90.0) if her_turn_at is None else steps(90.0, (her_turn_at, 150.0))

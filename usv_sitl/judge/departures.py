@@ -13,9 +13,10 @@ ship), not merely follow some act of hers.
   (passing inside her safe distance within ``immediate_tcpa_s``) and would not have been had
   she held on.
 * Departure, "conflicting duties": the own ship left her stand-on course and speed (rule
-  17(a)(i), and only that) for one ship while she had to keep out of the way of another whose
-  episode was open, and her action for that one began then. Whether the action made the
-  passing of the first worse is checked apart, and never excused.
+  17(a)(i), and only that) for one ship while she had to keep out of the way of another, whose
+  episode was open and for whom her action began then, or who, had she held her course, would
+  have been a risk she had to give way to then (an action so early that no risk ever arose).
+  Whether the action made the passing of the first worse is checked apart, and never excused.
 * Not at fault: a passing inside the safe distance of a ship that acted unlawfully, in an
   episode in which the own ship failed no duty to act and made no unlawful act of her own, when
   she would have been passed outside it had she held on (where and on which side the own ship
@@ -29,9 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from usv_sitl.judge.geometry import closest_approach
+from usv_sitl.judge.geometry import closest_approach, velocity
 from usv_sitl.judge.signals import Pair
-from usv_sitl.judge.situation import Role
+from usv_sitl.judge.situation import Role, classify, risk
 from usv_sitl.judge.verdict import Check, Departure, Encounter
 from usv_wire.scenario import Judge
 
@@ -125,7 +126,7 @@ def excuse(
             found = None
             if check.kind == "act":
                 found = _by_other_vessel(check, encounter, conduct, pairs, judge) or _by_duty(
-                    check, encounter, own, dues, judge
+                    check, encounter, own, dues, pairs, judge
                 )
             elif check.name == "safe distance" and not (acted_unlawfully or omitted):
                 found = _not_at_fault(check, encounter, conduct, pairs, judge)
@@ -161,7 +162,12 @@ def _by_other_vessel(
 
 
 def _by_duty(
-    check: Check, encounter: Encounter, own: list[Encounter], dues: Dues, judge: Judge
+    check: Check,
+    encounter: Encounter,
+    own: list[Encounter],
+    dues: Dues,
+    pairs: dict[int, Pair],
+    judge: Judge,
 ) -> Departure | None:
     if check.rule != "17(a)(i)":
         return None
@@ -176,6 +182,31 @@ def _by_duty(
             evidence = (
                 f"at t={check.t_s:.0f} s she had to keep out of the way of {other.other_mmsi} "
                 f"({other.situation}, rule {other.rule}) at the same time"
+            )
+            return Departure(check, "conflicting duties", evidence)
+    return _by_foreseen_duty(check, encounter, pairs, judge)
+
+
+def _by_foreseen_duty(
+    check: Check, encounter: Encounter, pairs: dict[int, Pair], judge: Judge
+) -> Departure | None:
+    """The same when the action for the other ship came before the risk with her arose (so
+    early that it never did): had the own ship held the course she stood on with, that ship
+    would have been a risk of collision then, one she had to give way to."""
+    heading = encounter.heading_at_risk_deg
+    for ship, pair in pairs.items():
+        if ship == encounter.other_mmsi:
+            continue
+        k = max(_index(pair, check.t_s) - 1, 0)
+        speed = float(pair.subject.sog_m_s[k])
+        vn, ve = velocity(np.array([heading]), np.array([speed]))
+        held = (np.full(len(pair), vn[0]), np.full(len(pair), ve[0]))
+        if not risk(pair, judge, held)[k]:
+            continue
+        if classify(pair, k, judge).role is Role.GIVE_WAY:
+            evidence = (
+                f"at t={check.t_s:.0f} s, holding her course she would have had to keep out of "
+                f"the way of {ship} ({classify(pair, k, judge).label})"
             )
             return Departure(check, "conflicting duties", evidence)
     return None

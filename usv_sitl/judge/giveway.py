@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from usv_sitl.judge.context import Context
-from usv_sitl.judge.geometry import distance_after, to_body
-from usv_sitl.judge.situation import KN, VERY_SLOW_KN, Situation
+from usv_sitl.judge.geometry import closest_approach, distance_after, to_body, wrap180
+from usv_sitl.judge.situation import KN, Situation
 from usv_sitl.judge.temporal import always, samples, window
 from usv_sitl.judge.verdict import Check
 
@@ -18,6 +18,7 @@ from usv_sitl.judge.verdict import Check
 SPEED_RETURN_FRACTION = 0.2
 SPEED_TOLERANCE_PCT = 0.5
 EASE_SETTLE_S = 30.0  # an easing's effect is read once the course made good has followed it
+STEADY_S, STEADY_DEG = 5.0, 5.0
 
 
 def action_required(ctx: Context) -> bool:
@@ -127,10 +128,10 @@ def readily_apparent(ctx: Context, size: Check) -> Check | None:
 
 
 def making_way(ctx: Context) -> np.ndarray:
-    """Samples at which the other ship makes way: the side rules of 14 and 15 are between
-    vessels under way; once she has stopped she is an obstacle (her stopping, if unlawful, is
-    hers to answer for)."""
-    return ctx.pair.other.speed_made_good_m_s >= VERY_SLOW_KN * KN
+    """Samples at which the other ship makes way (``slow_kn`` or more): the side rules of 14 and
+    15 are between vessels under way; once she has stopped, drifting, she is an obstacle (her
+    stopping, if unlawful, is hers to answer for)."""
+    return ctx.pair.other.speed_made_good_m_s >= ctx.judge.slow_kn * KN
 
 
 def no_alteration_to_port(ctx: Context, rule: str) -> Check:
@@ -206,6 +207,15 @@ def after_settling(eased: np.ndarray, settle: int) -> np.ndarray:
     return out
 
 
+def steady(ctx: Context) -> np.ndarray:
+    """Samples at which she is not in the middle of a turn (within ``STEADY_DEG`` of her heading
+    ``STEADY_S`` before): what a course being swung through points at is no course steered."""
+    k = samples(ctx.t, STEADY_S)
+    heading = ctx.pair.subject.heading_deg
+    change = np.abs(wrap180(heading - np.concatenate([heading[:k], heading[:-k]])))
+    return change <= STEADY_DEG
+
+
 def held(ctx: Context, rule: str, size: Check) -> Check | None:
     """Rule 8(d): the action is held until the other is past and clear, or eased only so far as
     she is still passed at the safe distance: wherever the alteration (or the speed reduction)
@@ -236,10 +246,12 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
         eased = (speed - low) > SPEED_RETURN_FRACTION * m.speed_ref_m_s
         what = "the speed reduction"
     span = window(n, reached, until)
-    effects = after_settling(eased & span, samples(ctx.t, EASE_SETTLE_S))
-    # the passing distance as rule 7 sees it: at the CPA, or at the risk horizon if later
-    tau = np.clip(p.tcpa_s, 0.0, j.risk_tcpa_s)
-    passing = distance_after(*p.offset, *p.relative_velocity, tau)
+    effects = after_settling(eased & span, samples(ctx.t, EASE_SETTLE_S)) & steady(ctx)
+    # the passing distance as rule 7 sees it (at the CPA, or at the risk horizon if later), on
+    # the course she steers now
+    w = p.relative_velocity_as_steered
+    tcpa, _ = closest_approach(*p.offset, *w)
+    passing = distance_after(*p.offset, *w, np.clip(tcpa, 0.0, j.risk_tcpa_s))
     r = always(passing - e.safe_m, effects)
     if r is None:
         reason = f"{what} held until past and clear"

@@ -20,6 +20,7 @@ SPEED_HELD_S = 10.0
 SETTLED_S = 20.0  # a course is settled when it has stayed within SETTLED_DEG this long
 SETTLED_DEG = 3.0
 LOOK_BACK_S = 300.0
+MIN_SETTLED_SAMPLES = 5
 
 
 @dataclass(frozen=True)
@@ -96,9 +97,11 @@ class Manoeuvre:
 
 
 def _settled(heading: np.ndarray, i: int, n: int) -> bool:
-    if i < n:
+    """Steady over the ``n`` samples before ``i`` (over all there are, at the start of the
+    record, if at least a few)."""
+    if i < min(n, MIN_SETTLED_SAMPLES):
         return False  # not enough of the record before it to tell
-    window = wrap180(heading[i - n : i + 1] - heading[i])
+    window = wrap180(heading[max(i - n, 0) : i + 1] - heading[i])
     return bool(np.max(np.abs(window)) <= SETTLED_DEG)
 
 

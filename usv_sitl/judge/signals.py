@@ -155,6 +155,15 @@ class Pair:
         vn_o, ve_o = self.other.velocity
         return vn_o - vn_s, ve_o - ve_s
 
+    @cached_property
+    def relative_velocity_as_steered(self) -> tuple[np.ndarray, np.ndarray]:
+        """The other's velocity made good less the subject's as recorded now: for judging what
+        the subject's present course does (her course made good would still carry a turn she
+        has just finished)."""
+        vn_s, ve_s = velocity(self.subject.cog_deg, self.subject.sog_m_s)
+        vn_o, ve_o = self.other.velocity
+        return vn_o - vn_s, ve_o - ve_s
+
     def relative_velocity_with(
         self, subject_velocity: tuple[np.ndarray, np.ndarray] | None
     ) -> tuple[np.ndarray, np.ndarray]:

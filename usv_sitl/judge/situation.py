@@ -234,16 +234,23 @@ def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarra
 GETTING_UNDER_WAY = 0.6  # below this fraction of the speed she soon makes, she is not yet going
 SETTLE_WITHIN_S = 120.0
 STEADY_S = 3.0
+SLOWING = 0.9  # her speed below this fraction of that STEADY_S before: she is slowing down
+AT_REST_M_S = 0.25  # about half a knot: lying stopped
 
 
 def settled_at(pair: Pair, start: int) -> int:
     """Where the subject's course is first established, from first risk on: a ship still
     getting under way when the risk arises (well below the speed she makes within two minutes)
     has no course yet; her course is the one she steadies on once she is making way (at
-    ``GETTING_UNDER_WAY`` of that speed, her heading steady for ``STEADY_S``). Otherwise the
-    first risk itself."""
+    ``GETTING_UNDER_WAY`` of that speed, her heading steady for ``STEADY_S``). A ship already
+    coming to a stop when the risk arises (her speed falling, from before it, to rest within two
+    minutes: arriving) is judged from where she lies stopped. Otherwise the first risk
+    itself."""
     s, t = pair.subject, pair.t_s
     soon = samples(t, SETTLE_WITHIN_S)
+    stopped = _stopped_at(s.sog_m_s, start, samples(t, STEADY_S), soon)
+    if stopped is not None:
+        return stopped
     later = float(np.max(s.sog_m_s[start : start + soon + 1]))
     if s.sog_m_s[start] >= GETTING_UNDER_WAY * later:
         return start
@@ -255,6 +262,18 @@ def settled_at(pair: Pair, start: int) -> int:
         if np.max(np.abs(heading)) <= 3.0:
             return i
     return start
+
+
+def _stopped_at(speed: np.ndarray, start: int, steady: int, soon: int) -> int | None:
+    """The first sample, within ``soon`` of ``start``, from which she lies stopped for
+    ``steady`` samples, if she was already slowing down ``steady`` samples before ``start``."""
+    before = max(start - steady, 0)
+    if not speed[start] < SLOWING * speed[before]:
+        return None  # not slowing when the risk arose: whatever she does next is judged
+    for i in range(start, min(start + soon, len(speed) - steady)):
+        if np.all(speed[i : i + steady + 1] < AT_REST_M_S):
+            return i
+    return None
 
 
 def episodes(pair: Pair, judge: Judge) -> list[Episode]:

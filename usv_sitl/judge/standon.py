@@ -19,6 +19,8 @@ from usv_sitl.judge.situation import Situation
 from usv_sitl.judge.temporal import always, first, samples, window
 from usv_sitl.judge.verdict import Check
 
+UNSEEN_SPEED_M_S = 0.25  # half a knot
+
 
 def may_act_from(ctx: Context) -> int | None:
     """17(a)(ii): the first sample at which the give-way vessel is evidently not taking the
@@ -46,18 +48,22 @@ def must_act_from(ctx: Context) -> int | None:
 
 def keep_course_and_speed(ctx: Context, until: int) -> list[Check]:
     j, m, e = ctx.judge, ctx.manoeuvre, ctx.episode
-    span = window(len(ctx.t), e.start, until)
+    span = window(len(ctx.t), e.ref, until)  # from where she has a course to keep
     if not span.any():
         return []
     why = "until the give-way vessel evidently did not act"
-    speed = ctx.pair.subject.sog_m_s
-    off_speed = np.abs(speed - m.speed_ref_m_s) / max(m.speed_ref_m_s, 0.1)
+    change = np.abs(ctx.pair.subject.sog_m_s - m.speed_ref_m_s)
+    # a change under half a knot is none another ship could see (a stopped ship's drift)
+    off_speed = np.where(change < UNSEEN_SPEED_M_S, 0.0, change / max(m.speed_ref_m_s, 0.1))
     # a change of speed counts when it lasts (10 s), not a dip of a few seconds
     held_n = samples(ctx.t, SPEED_HELD_S)
     speed_margin = rolling_max((j.keep_speed_fraction - off_speed) * 100.0, held_n)
     out = []
+    # lying stopped, her heading is no course: only her speed is hers to keep
+    stopped = ctx.pair.subject.sog_m_s < UNSEEN_SPEED_M_S
+    course_margin = j.keep_course_deg - np.where(stopped, 0.0, np.abs(m.alteration_deg))
     for name, margin, unit, limit in (
-        ("keep course", j.keep_course_deg - np.abs(m.alteration_deg), "deg", j.keep_course_deg),
+        ("keep course", course_margin, "deg", j.keep_course_deg),
         ("keep speed", speed_margin, "%", j.keep_speed_fraction * 100.0),
     ):
         r = always(margin, span)
