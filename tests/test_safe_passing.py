@@ -24,3 +24,14 @@ def test_an_anchored_ship_is_an_obstacle_whatever_her_noisy_course():
     situations = {c.situation for _, c in run.commands if c.situation}
     assert situations == {"obstacle"}
     assert run.min_separation(7) >= 500.0
+
+
+def test_an_obstacle_dead_ahead_is_passed_on_one_side():
+    """An anchored ship on the track, her reported course spinning: once the own ship has chosen
+    a side she keeps it (no weaving across her bow as the cheapest way round changes)."""
+    wobble = [(float(t), float((t * 131) % 360)) for t in range(0, 900, 5)]
+    anchored = Ship(7, 2000.0, 0.0, steps(0.0, *wobble), const(0.2), nav_status=1)
+    run = simulate([anchored], 900)
+    near = [e - anchored.east_m for _, n, e, _ in run.own if abs(n - anchored.north_m) < 1000.0]
+    assert near and (min(near) > 0.0 or max(near) < 0.0), (min(near), max(near))
+    assert run.min_separation(7) >= 500.0

@@ -61,6 +61,7 @@ class Encounter:
     held_speed_m_s: float = math.inf
     eased_s: float = -math.inf
     acting: str = ""
+    pass_side: float = 0.0  # an obstacle: +1 left to starboard, -1 to port, 0 not chosen yet
     clear_since_s: float | None = None
     slow_since_s: float | None = None
     notes: list[str] = field(default_factory=list)
@@ -194,17 +195,19 @@ class EncounterBook:
         planned_v: tuple[float, float],
     ) -> bool:
         """The range opening beyond her safe distance, and past: one ship abaft the other's beam
-        (for an overtaking, the overtaker forward of the other's; or, drawn apart, the range
-        opening beyond twice the safe distance); and clear: the way back to the path (the
-        planned motion) is no risk with her."""
+        (overtaking: the own ship her safe distance ahead of her, however far abeam; being
+        overtaken: the overtaker forward of the own beam, or the range beyond twice the safe
+        distance);
+        and clear: the way back to the path (the planned motion) is no risk with her."""
         if self.risky(own_ne, planned_v, c):
             return False
         own_v = motion.velocity
         relative = math.hypot(c.velocity[0] - own_v[0], c.velocity[1] - own_v[1])
         opening = c.now.tcpa_s < 0.0 and relative > OPENING_M_S and c.range_m > c.safe_m
-        if e.situation in (Situation.OVERTAKING, Situation.OVERTAKEN):
-            ahead = c.beta_o_deg if e.situation is Situation.OVERTAKING else c.beta_t_deg
-            past = forward_of_beam(ahead) or c.range_m > 2.0 * c.safe_m
+        if e.situation is Situation.OVERTAKING:  # 13(d): finally past, her safe distance ahead
+            past = c.range_m * math.cos(math.radians(c.beta_o_deg)) >= c.safe_m
+        elif e.situation is Situation.OVERTAKEN:
+            past = forward_of_beam(c.beta_t_deg) or c.range_m > 2.0 * c.safe_m
         else:
             past = not forward_of_beam(c.beta_t_deg) or not forward_of_beam(c.beta_o_deg)
         return opening and past

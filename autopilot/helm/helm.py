@@ -14,7 +14,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact, Motion, OwnState, Target, contact
 from autopilot.colregs.encounters import Encounter, EncounterBook
-from autopilot.colregs.situations import Role
+from autopilot.colregs.situations import Role, Situation
 from autopilot.geometry import wrap_pi
 from autopilot.guidance import LosGuidance, LosOutput
 from autopilot.helm.behaviours.base import Behaviour
@@ -25,12 +25,13 @@ from autopilot.helm.behaviours.give_way import (
     Overtaking,
     rule_table,
 )
+from autopilot.helm.behaviours.obstacle import PassObstacle
 from autopilot.helm.behaviours.path import FollowPath
 from autopilot.helm.behaviours.safe_passing import SafePassing
 from autopilot.helm.behaviours.stand_on import StandOn
 from autopilot.helm.command import Command
 from autopilot.helm.opinion import LAST_RESORT, LEVEL_NAMES, HelmContext, Opinion
-from autopilot.helm.space import Space, predict
+from autopilot.helm.space import Space, passing_side, predict
 from usv_wire.scenario import Colav
 
 SWITCH_COST = 0.15  # a new choice must be this much cheaper than holding the last one
@@ -47,6 +48,7 @@ def default_behaviours() -> list[Behaviour]:
         Overtaking(),
         KeepOutOfTheWay(),
         StandOn(),
+        PassObstacle(),
     ]
 
 
@@ -148,6 +150,9 @@ class Helm:
         course, speed = float(ctx.space.course_rad[choice]), float(ctx.space.speed_m_s[choice])
         for e in encounters.values():
             e.record(own.t_s, course, speed, math.radians(self.min_alteration_deg(e)))
+            c = contacts.get(e.mmsi)
+            if e.situation is Situation.OBSTACLE and e.pass_side == 0.0 and c is not None:
+                e.pass_side = float(passing_side(ctx.space, c)[choice])
         self._previous = (course, speed)
         return self.command(ctx, choice, level, opinions)
 

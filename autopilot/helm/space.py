@@ -133,4 +133,22 @@ def predict(space: Space, c: Contact) -> Prediction:
     return Prediction(passing, risk_passing, tcpa, ahead)
 
 
-__all__ = ["SPEED_FRACTIONS", "Prediction", "Space", "predict", "wrap_pi", "wrap_pi_array"]
+def passing_side(space: Space, c: Contact) -> np.ndarray:
+    """For each candidate, the side the contact is passed on: +1 she is left to starboard of
+    the track, -1 to port (the sign of the cross product of the relative motion and the
+    offset)."""
+    vn, ve = space.velocity
+    wn, we = c.velocity[0] - vn, c.velocity[1] - ve
+    rn, re = c.ne[0] - space.own_ne[0], c.ne[1] - space.own_ne[1]
+    return np.sign(-wn * re + we * rn)
+
+
+__all__ = [
+    "SPEED_FRACTIONS",
+    "Prediction",
+    "Space",
+    "passing_side",
+    "predict",
+    "wrap_pi",
+    "wrap_pi_array",
+]

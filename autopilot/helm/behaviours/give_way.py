@@ -22,12 +22,13 @@ import math
 import numpy as np
 
 from autopilot.colregs.encounters import Encounter, passing_m, reclear_m
-from autopilot.colregs.situations import Situation
+from autopilot.colregs.situations import Role, Situation
 from autopilot.geometry import velocity
 from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
 from usv_wire.scenario import Colav, GiveWayRule
 
 SIDE_TOLERANCE_RAD = math.radians(2.0)
+CONFLICT_FRACTION = 0.8
 
 
 #: Each rule's table in ``[colav]``.
@@ -50,6 +51,9 @@ class GiveWay:
     starboard_only: bool = False
     speed_counts: bool = True
     no_crossing_ahead: bool = False
+    #: How far ahead of her a crossing of her course line is forbidden (None: at any distance,
+    #: as rule 15 asks; a number of her safe distances, as good seamanship asks of rule 18)
+    crossing_ahead_safes: float | None = None
 
     def table(self, ctx: HelmContext) -> GiveWayRule:
         table = rule_table(ctx.colav, self.situation)
@@ -64,12 +68,22 @@ class GiveWay:
         ]
 
     def still_at_risk(self, ctx: HelmContext, e: Encounter) -> bool:
-        """Would the risk still be there on the course and speed steered when it arose?"""
+        """Would the risk still be there on the course and speed steered when it arose? While
+        the own ship stands on for another ship, only a firm risk (passing inside
+        ``CONFLICT_FRACTION`` of her safe distance) makes her leave that course for this one:
+        a conflict of duties is not to be made out of a doubtful risk."""
         c = ctx.contacts[e.mmsi]
         v = velocity(e.reference_rad, e.reference_speed_m_s)
         r = ctx.colav.risk
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
-        return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
+        if not now.closing:
+            return False
+        standing_on = any(
+            o.situation.role is Role.STAND_ON and not o.acting for o in ctx.encounters.values()
+        )
+        if standing_on:
+            return passing < CONFLICT_FRACTION * c.safe_m
+        return passing < r.dcpa_m or now.range_m < r.inner_range_m
 
     def at_risk_again(self, ctx: HelmContext, e: Encounter) -> bool:
         """Is there risk on the motion steered now (after the manoeuvre was made)? Inside
@@ -119,7 +133,12 @@ class GiveWay:
         elif e.side != 0.0:
             why.append("held until past and clear")
         if self.no_crossing_ahead:
-            veto |= ctx.predictions[e.mmsi].crosses_ahead_m > -ctx.contacts[e.mmsi].safe_m
+            ahead = ctx.predictions[e.mmsi].crosses_ahead_m
+            safe = ctx.contacts[e.mmsi].safe_m
+            crossing = ahead > -safe  # ahead of her, or less than her safe distance astern
+            if self.crossing_ahead_safes is not None:
+                crossing &= ahead < self.crossing_ahead_safes * safe
+            veto |= crossing
         return Opinion(
             f"rule {self.situation.rule} {e.mmsi}",
             self.situation.rule,
@@ -152,3 +171,4 @@ class Overtaking(GiveWay):
 class KeepOutOfTheWay(GiveWay):
     situation = Situation.KEEP_OUT_OF_THE_WAY
     no_crossing_ahead = True
+    crossing_ahead_safes = 2.0

@@ -1,6 +1,7 @@
 """Safe passing (rules 7, 8(d), 16). A ship in hand: no candidate may pass her closer than her
 safe distance (the larger of the configured distance and ``ship_lengths`` of her length) within
-the safe-passing horizon, and room is preferred up to the distance at which risk begins; for a
+the risk horizon, and room is preferred up to the distance at which risk begins, over the
+longer safe-passing horizon; for a
 ship the own ship stands on for, the veto binds only once the stand-on duty is relaxed (she is
 the give-way vessel's to clear while the own ship keeps her course, rule 17(a)(i)). A ship not
 in hand: no candidate may bring her into risk of collision within the risk horizon (the way
@@ -49,7 +50,7 @@ class SafePassing:
                 Opinion(
                     f"safe passing {mmsi}",
                     "8(d)",
-                    veto=p.passing_m < c.safe_m,
+                    veto=p.risk_passing_m < c.safe_m,
                     cost=ROOM_WEIGHT * room,
                     relax=LAST_RESORT,
                     applies_from=CONFLICTING_DUTIES if keeping else 0,
