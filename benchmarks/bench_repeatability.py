@@ -44,6 +44,7 @@ def main() -> None:
                 (
                     s["collisions"],
                     s["colregs_compliant"]["count"],
+                    s["violations"],
                     *seps,
                     s["path"]["arrival_t_s"] or float("nan"),
                     s["tracking"]["track_waiting_rms_m"],
@@ -54,6 +55,7 @@ def main() -> None:
     names = [
         "collisions",
         "compliant (of 3)",
+        "judge violations",
         "min sep OB1 m",
         "min sep OB2 m",
         "min sep OB3 m",

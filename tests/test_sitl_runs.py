@@ -1,6 +1,7 @@
 """``usv-sitl run`` through the real processes: each basic encounter ends without collision and
-with the COLREGs-correct action, in both modes where the paper's Table III applies; the paper's
-scenario ends without collision; a bad scenario fails fast and starts nothing."""
+with the COLREGs-correct action (the paper's Table III beside it, once by default, the rest
+under the ``slow`` marker); the paper's scenario ends without collision; a bad scenario fails
+fast and starts nothing."""
 
 from __future__ import annotations
 
@@ -15,16 +16,22 @@ from tests.conftest import CALM, REPO
 from tests.test_report import check_run_folder
 
 SPEEDUP = "60"  # the basic encounters are light; the paper's scenario runs at the default
+BASELINE = pytest.mark.slow  # Table III through the processes once by default (head-on)
 CASES = [
     ("head_on", "paper", "head-on"),
     ("head_on", "colregs", "head-on"),
-    ("crossing_give_way", "paper", "crossing-give-way"),
+    pytest.param("crossing_give_way", "paper", "crossing-give-way", marks=BASELINE),
     ("crossing_give_way", "colregs", "crossing-give-way"),
-    ("overtaking", "paper", "overtaking"),
+    pytest.param("overtaking", "paper", "overtaking", marks=BASELINE),
     ("overtaking", "colregs", "overtaking"),
     ("crossing_stand_on", "colregs", "crossing-stand-on"),  # Table III has no rule 17(a)(ii)
     ("being_overtaken", "colregs", "being-overtaken"),
 ]
+
+
+def case_id(case) -> str:
+    values = case.values if hasattr(case, "values") else case
+    return f"{values[0]}-{values[1]}"
 
 
 def sitl(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess[str]:
@@ -37,9 +44,7 @@ def sitl(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess[str]
     )
 
 
-@pytest.mark.parametrize(
-    ("scenario", "mode", "situation"), CASES, ids=[f"{c[0]}-{c[1]}" for c in CASES]
-)
+@pytest.mark.parametrize(("scenario", "mode", "situation"), CASES, ids=[case_id(c) for c in CASES])
 def test_basic_encounter(tmp_path, scenario, mode, situation):
     out = tmp_path / "run"
     done = sitl(
