@@ -120,6 +120,22 @@ def test_a_succession_of_five_degree_steps_is_not_readily_apparent(tmp_path):
     assert bad == {("8(b)", "readily apparent"): pytest.approx(60.0 - 81.0)}
 
 
+def test_a_distinct_swing_after_a_slow_drift_is_readily_apparent(tmp_path):
+    """The course drifting 1 deg every 5 s (a path converging) from t = 20 s, 18 deg by t = 110 s,
+    then a swing to 60 deg at once: from the last sample within 5 deg (t = 49 s) 30 deg comes
+    only at t = 110 s (61 s), but the swing itself is there at once: apparent."""
+
+    def drift_then_swing(t: float) -> float:
+        if t < 110.0:
+            return min(max((t - 20.0) // 5.0, 0.0), 18.0)
+        return 60.0 if t < 420.0 else 0.0
+
+    e, _ = judged(tmp_path, [own(drift_then_swing), head_on()])
+    assert ("8(b)", "readily apparent") not in failed(e), show(e)
+    (check,) = [c for c in e.checks if c.name == "readily apparent"]
+    assert check.margin == pytest.approx(60.0 - 1.0)  # 17 to 60 deg between t = 109 and 110 s
+
+
 def test_a_zigzag_between_manoeuvres_fails(tmp_path):
     """40 deg to starboard, back to 10, out to 40 again... before the other is past."""
     zigzag = steps(0.0, *[(20 + 40 * k, 40.0 if k % 2 == 0 else 10.0) for k in range(8)])

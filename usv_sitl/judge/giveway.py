@@ -106,12 +106,19 @@ def _course_margin(ctx: Context, side: float) -> tuple[float, int]:
 
 def readily_apparent(ctx: Context, size: Check) -> Check | None:
     """Rule 8(b): the alteration reaches its substantial size within ``apparent_within_s`` of
-    beginning; a succession of small alterations does not."""
+    beginning, or swings through that size within it on the way (a course drifting slowly, as
+    a path converges, before a distinct swing does not make the swing small steps); a
+    succession of small alterations does neither."""
     if not size.passed:
         return None
     j, m = ctx.judge, ctx.manoeuvre
     if size.unit == "deg":
-        onset = m.onset(m.main_side(), j.substantial_course_deg)
+        side = m.main_side()
+        onset = m.onset(side, j.substantial_course_deg)
+        assert onset is not None
+        swing = m.swing(side, j.substantial_course_deg, onset[0], onset[1])
+        if swing is not None and swing[1] - swing[0] < onset[1] - onset[0]:
+            onset = swing
         what = f"{j.substantial_course_deg:.0f} deg"
     else:
         onset = m.speed_onset()

@@ -67,6 +67,18 @@ class Manoeuvre:
         began = last(side * self.alteration_deg <= ACTION_DEG, self.ref, reached + 1)
         return (began if began is not None else self.ref), reached
 
+    def swing(self, side: float, degrees: float, start: int, stop: int) -> tuple[int, int] | None:
+        """The quickest turn through ``degrees`` to ``side`` that begins in ``[start, stop]``:
+        ``(i, j)`` with the alteration at ``j`` ``degrees`` beyond that at ``i``, ``j - i``
+        least."""
+        a = side * self.alteration_deg[: self.end + 1]
+        best: tuple[int, int] | None = None
+        for i in range(start, min(stop, self.end) + 1):
+            hit = np.flatnonzero(a[i:] >= a[i] + degrees)
+            if hit.size and (best is None or hit[0] < best[1] - best[0]):
+                best = (i, i + int(hit[0]))
+        return best
+
     def slowed_to(self) -> tuple[float, int | None]:
         """The lowest speed held for 10 s in the episode, as a fraction of the settled speed,
         and the first sample of a substantial reduction (None if there was none)."""
