@@ -97,6 +97,7 @@ class Prediction:
 
     passing_m: np.ndarray  # within the safe-passing horizon, narrowed by the track's uncertainty
     risk_passing_m: np.ndarray  # the same within the risk horizon (rule 7, as the encounters)
+    nominal_m: np.ndarray  # within the risk horizon, not narrowed: the passing on the tracks
     tcpa_s: np.ndarray
     crosses_ahead_m: np.ndarray  # how far ahead of her the own ship crosses her course line
     #                             (negative: astern; -inf: never within the horizon)
@@ -110,13 +111,17 @@ def predict(space: Space, c: Contact) -> Prediction:
     moving = w2 > 1e-9
     tcpa = np.where(moving, -(rn * wn + re * we) / np.where(moving, w2, 1.0), 0.0)
 
-    def narrowed(horizon_s: float) -> np.ndarray:
+    def distance(horizon_s: float) -> tuple[np.ndarray, np.ndarray]:
         tau = np.clip(tcpa, 0.0, horizon_s)
-        distance = np.hypot(rn + wn * tau, re + we * tau)
-        return distance - space.sigmas * c.sigma_m(tau, space.own_sigma_m_s)
+        return np.hypot(rn + wn * tau, re + we * tau), tau
+
+    def narrowed(horizon_s: float) -> np.ndarray:
+        d, tau = distance(horizon_s)
+        return d - space.sigmas * c.sigma_m(tau, space.own_sigma_m_s)
 
     passing = narrowed(space.horizon_s)
     risk_passing = narrowed(space.risk_horizon_s)
+    nominal = distance(space.risk_horizon_s)[0]
     # the own ship's place in the contact's frame: p = own - contact, moving at -w
     h = c.course_rad
     hn, he = np.cos(h), np.sin(h)
@@ -130,7 +135,7 @@ def predict(space: Space, c: Contact) -> Prediction:
     ahead = np.where(crossing, along, -np.inf)
     if c.speed_m_s < 0.25:  # a ship barely moving has no course line to speak of
         ahead = np.full(len(space), -np.inf)
-    return Prediction(passing, risk_passing, tcpa, ahead)
+    return Prediction(passing, risk_passing, nominal, tcpa, ahead)
 
 
 def passing_side(space: Space, c: Contact) -> np.ndarray:

@@ -28,7 +28,6 @@ from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
 from usv_wire.scenario import Colav, GiveWayRule
 
 SIDE_TOLERANCE_RAD = math.radians(2.0)
-CONFLICT_FRACTION = 0.8
 
 
 #: Each rule's table in ``[colav]``.
@@ -69,28 +68,29 @@ class GiveWay:
 
     def still_at_risk(self, ctx: HelmContext, e: Encounter) -> bool:
         """Would the risk still be there on the course and speed steered when it arose? While
-        the own ship stands on for another ship, only a firm risk (passing inside
-        ``CONFLICT_FRACTION`` of her safe distance) makes her leave that course for this one:
-        a conflict of duties is not to be made out of a doubtful risk."""
+        the own ship stands on for another ship, only a firm risk (passing inside her safe
+        distance on the tracks, not only by their uncertainty) makes her leave that course for
+        this one: a conflict of duties is not to be made out of a doubtful risk."""
         c = ctx.contacts[e.mmsi]
         v = velocity(e.reference_rad, e.reference_speed_m_s)
         r = ctx.colav.risk
+        if standing_on(ctx):  # only a firm risk: on the tracks, inside her safe distance
+            now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, 0.0)
+            return now.closing and passing < c.safe_m
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
-        if not now.closing:
-            return False
-        standing_on = any(
-            o.situation.role is Role.STAND_ON and not o.acting for o in ctx.encounters.values()
-        )
-        if standing_on:
-            return passing < CONFLICT_FRACTION * c.safe_m
-        return passing < r.dcpa_m or now.range_m < r.inner_range_m
+        return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
     def at_risk_again(self, ctx: HelmContext, e: Encounter) -> bool:
         """Is there risk on the motion steered now (after the manoeuvre was made)? Inside
-        :func:`reclear_m`: below the distance an easing must keep, with room for hysteresis."""
+        :func:`reclear_m`: below the distance an easing must keep, with room for hysteresis;
+        while the own ship stands on for another ship, the firm risk of
+        :meth:`still_at_risk`."""
         c = ctx.contacts[e.mmsi]
         r = ctx.colav.risk
         own_v = ctx.motion.velocity
+        if standing_on(ctx):  # only a firm risk: on the tracks, inside her safe distance
+            now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, 0.0)
+            return now.closing and passing < c.safe_m
         now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and passing < reclear_m(c, ctx.colav)
 
@@ -146,6 +146,11 @@ class GiveWay:
             relax=DEPARTURE,
             why=": ".join(why),
         )
+
+
+def standing_on(ctx: HelmContext) -> bool:
+    """Does the own ship keep her course and speed for some ship (rule 17(a)(i))?"""
+    return any(o.situation.role is Role.STAND_ON and not o.acting for o in ctx.encounters.values())
 
 
 def e_safe(ctx: HelmContext, e: Encounter) -> float:

@@ -16,6 +16,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact
 from autopilot.colregs.situations import Role
+from autopilot.helm.behaviours.give_way import standing_on
 from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, HelmContext, Opinion
 from autopilot.helm.space import Prediction
 
@@ -46,11 +47,15 @@ class SafePassing:
                 continue
             keeping = e.situation.role is Role.STAND_ON and not e.acting
             room = np.clip((max(comfort, c.safe_m) - p.passing_m) / max(comfort, c.safe_m), 0, 1)
+            # while the own ship keeps her course for another ship, a doubtful passing (inside
+            # the safe distance only by the track's uncertainty) makes no conflict of duties
+            doubtful = not keeping and standing_on(ctx)
+            inside = (p.nominal_m if doubtful else p.risk_passing_m) < c.safe_m
             out.append(
                 Opinion(
                     f"safe passing {mmsi}",
                     "8(d)",
-                    veto=p.risk_passing_m < c.safe_m,
+                    veto=inside,
                     cost=ROOM_WEIGHT * room,
                     relax=LAST_RESORT,
                     applies_from=CONFLICTING_DUTIES if keeping else 0,
