@@ -20,7 +20,8 @@ than its 15 deg/s rate limit). ArduPilot Rover's AR_WPNav turns early too, in it
 next leg's S-curve starts before the corner once the turn's mid point is within
 ``max(WP_RADIUS, TURN_RADIUS)`` of it and its lateral acceleration is within the limit. Passing
 the waypoint along-track always switches (the lead only brings that line forward), so a waypoint
-missed while avoiding a ship is not chased back.
+missed while avoiding a ship is not chased back; nor is a leg: more than a lookahead off it, a
+later leg that lies nearer is rejoined instead.
 
 The last waypoint is a place to arrive at: no lead, and ``finished`` only inside the circle of
 acceptance (a few metres, like ArduPilot's 2 m ``WP_RADIUS``; a 50 m circle would also switch
@@ -155,12 +156,34 @@ class LosGuidance:
                 self.finished = True
                 break
             self.target += 1
+        self._rejoin(ne)
         alpha, length, along, cross = self._geometry(ne)
         lookahead = self.lookahead_m
         if self.target == len(self.waypoints) - 1:
             lookahead = min(lookahead, max(length - along, 0.0))  # at most the path's end
         course = wrap_2pi(alpha + math.atan2(-cross, lookahead))
         return LosOutput(course, cross, along, self.target, self.finished, self._limit(ne))
+
+    def _rejoin(self, ne: tuple[float, float]) -> None:
+        """More than a lookahead off the present leg (an avoidance took the vessel there), a
+        later leg that lies nearer is the one to rejoin: the mission goes on from where the
+        vessel is, rather than back to a leg it has left behind (a 90 deg corner, avoided 3.7 km
+        wide, otherwise sent the USV back 3.7 km to the first leg)."""
+        last = len(self.waypoints) - 1
+        while not self.finished and self.target < last:
+            here = self._distance_to_leg(ne, self.target)
+            if here <= self.lookahead_m or self._distance_to_leg(ne, self.target + 1) >= here:
+                return
+            self.target += 1
+
+    def _distance_to_leg(self, ne: tuple[float, float], k: int) -> float:
+        """From ``ne`` to the nearest point of the leg ending at waypoint ``k``."""
+        (n0, e0), (n1, e1) = self.waypoints[k - 1], self.waypoints[k]
+        dn, de = n1 - n0, e1 - e0
+        length2 = dn * dn + de * de
+        u = 0.0 if length2 == 0.0 else ((ne[0] - n0) * dn + (ne[1] - e0) * de) / length2
+        u = min(max(u, 0.0), 1.0)
+        return math.hypot(ne[0] - n0 - u * dn, ne[1] - e0 - u * de)
 
     def _limit(self, ne: tuple[float, float]) -> float | None:
         if self.finished:

@@ -71,6 +71,21 @@ def test_lead_is_at_most_half_the_shorter_leg_and_a_missed_waypoint_still_switch
     assert los.update((770.0, -200.0)).segment == 2
 
 
+def test_far_off_the_path_a_nearer_later_leg_is_rejoined():
+    """The paper's path (6 km north, then 6 km east), the USV 3.7 km east of the first leg and
+    0.4 km short of the second after an avoidance: it rejoins the second leg (steering north of
+    east), not the first 3.7 km back west. Within a lookahead of the present leg nothing is
+    skipped, however near the next one lies (a survey's parallel legs 100 m apart)."""
+    paper = [(0.0, 0.0), (6000.0, 0.0), (6000.0, 6000.0)]
+    los = LosGuidance(paper, 400.0, 3.0, speed_m_s=5.0)
+    out = los.update((5602.0, 3749.0))
+    assert out.segment == 2
+    assert 0.0 < math.degrees(out.course_rad) < 90.0
+    survey = [(0.0, 0.0), (1000.0, 0.0), (1000.0, 100.0), (0.0, 100.0)]
+    los = LosGuidance(survey, 400.0, 3.0, speed_m_s=5.0)
+    assert los.update((500.0, 300.0)).segment == 1  # 300 m off the first leg, 200 m off the third
+
+
 def test_final_approach_speed_limit_by_hand():
     # sqrt(2 a d): 0.2 m/s^2 over 10 m is 2.0 m/s; over 39 m 3.95 m/s
     assert arrival_speed_limit_m_s(10.0, 0.2) == pytest.approx(2.0)

@@ -16,6 +16,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact, Motion, OwnState
 from autopilot.colregs.encounters import Encounter
+from autopilot.colregs.situations import Role
 from autopilot.guidance import LosOutput
 from autopilot.helm.space import Prediction, Space
 from usv_wire.scenario import Colav
@@ -59,6 +60,13 @@ class HelmContext:
     predictions: dict[int, Prediction]
     encounters: dict[int, Encounter]
     colav: Colav
+
+    @property
+    def standing_on(self) -> bool:
+        """Does the own ship keep her course and speed for some ship (rule 17(a)(i))?"""
+        return any(
+            e.situation.role is Role.STAND_ON and not e.acting for e in self.encounters.values()
+        )
 
     @property
     def path_speed_m_s(self) -> float:

@@ -21,8 +21,9 @@ import math
 
 import numpy as np
 
+from autopilot.colregs.contact import Contact
 from autopilot.colregs.encounters import Encounter, passing_m, reclear_m
-from autopilot.colregs.situations import Role, Situation
+from autopilot.colregs.situations import Situation
 from autopilot.geometry import velocity
 from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
 from usv_wire.scenario import Colav, GiveWayRule
@@ -74,9 +75,8 @@ class GiveWay:
         c = ctx.contacts[e.mmsi]
         v = velocity(e.reference_rad, e.reference_speed_m_s)
         r = ctx.colav.risk
-        if standing_on(ctx):  # only a firm risk: on the tracks, inside her safe distance
-            now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, 0.0)
-            return now.closing and passing < c.safe_m
+        if ctx.standing_on:
+            return firm_risk(ctx, c, v)
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
@@ -88,9 +88,8 @@ class GiveWay:
         c = ctx.contacts[e.mmsi]
         r = ctx.colav.risk
         own_v = ctx.motion.velocity
-        if standing_on(ctx):  # only a firm risk: on the tracks, inside her safe distance
-            now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, 0.0)
-            return now.closing and passing < c.safe_m
+        if ctx.standing_on:
+            return firm_risk(ctx, c, own_v)
         now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and passing < reclear_m(c, ctx.colav)
 
@@ -148,9 +147,11 @@ class GiveWay:
         )
 
 
-def standing_on(ctx: HelmContext) -> bool:
-    """Does the own ship keep her course and speed for some ship (rule 17(a)(i))?"""
-    return any(o.situation.role is Role.STAND_ON and not o.acting for o in ctx.encounters.values())
+def firm_risk(ctx: HelmContext, c: Contact, own_v: tuple[float, float]) -> bool:
+    """A risk on the tracks themselves (her passing inside her safe distance, not only inside
+    it by the tracks' uncertainty): what a conflict of duties is to be made of."""
+    now, passing = passing_m(ctx.own.ne, own_v, c, ctx.colav.risk.tcpa_s, 0.0)
+    return now.closing and passing < c.safe_m
 
 
 def e_safe(ctx: HelmContext, e: Encounter) -> float:

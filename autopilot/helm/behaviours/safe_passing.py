@@ -1,14 +1,16 @@
 """Safe passing (rules 7, 8(d), 16). A ship in hand: no candidate may pass her closer than her
 safe distance (the larger of the configured distance and ``ship_lengths`` of her length) within
 the risk horizon, and room is preferred up to the distance at which risk begins, over the
-longer safe-passing horizon; for a
-ship the own ship stands on for, the veto binds only once the stand-on duty is relaxed (she is
-the give-way vessel's to clear while the own ship keeps her course, rule 17(a)(i)). A ship not
-in hand: no candidate may bring her into risk of collision within the risk horizon (the way
-back to the path must not open a new encounter); a ship further off in time is the encounter
-book's to take in hand when she comes, not a reason to steer off the path unbidden. Holding on
-brings no ship not in hand into risk (if it did, she would be in hand), so that veto can always
-be met; it yields at the level of conflicting duties."""
+longer safe-passing horizon. For a ship the own ship stands on for, the veto binds only once
+the stand-on duty is relaxed (she is the give-way vessel's to clear while the own ship keeps her
+course, rule 17(a)(i)); for any other ship while the own ship stands on, only a passing inside
+her safe distance on the tracks themselves, not by their uncertainty alone, is vetoed (a
+conflict of duties is not made out of a doubtful risk). A ship not in hand: no candidate may
+bring her into risk of collision within the risk horizon (the way back to the path must not
+open a new encounter); a ship further off in time is the encounter book's to take in hand when
+she comes, not a reason to steer off the path unbidden. Holding on brings no ship not in hand
+into risk (if it did, she would be in hand), so that veto can always be met; it yields at the
+level of conflicting duties."""
 
 from __future__ import annotations
 
@@ -16,7 +18,6 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact
 from autopilot.colregs.situations import Role
-from autopilot.helm.behaviours.give_way import standing_on
 from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, HelmContext, Opinion
 from autopilot.helm.space import Prediction
 
@@ -49,7 +50,7 @@ class SafePassing:
             room = np.clip((max(comfort, c.safe_m) - p.passing_m) / max(comfort, c.safe_m), 0, 1)
             # while the own ship keeps her course for another ship, a doubtful passing (inside
             # the safe distance only by the track's uncertainty) makes no conflict of duties
-            doubtful = not keeping and standing_on(ctx)
+            doubtful = not keeping and ctx.standing_on
             inside = (p.nominal_m if doubtful else p.risk_passing_m) < c.safe_m
             out.append(
                 Opinion(
