@@ -59,8 +59,14 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     with zenoh_options(args).open() as session:
         gateway = Gateway(args.source, session, args.record, args.status_period)
-        token = session.liveliness().declare_token(keys.alive("ais", args.source))
-        log.info("usv-ais %s ready", args.source)
+        tokens = []
+
+        def ready() -> None:  # alive once the source can hear (a serial port: once it is open)
+            tokens.append(session.liveliness().declare_token(keys.alive("ais", args.source)))
+            log.info("usv-ais %s ready", args.source)
+
+        if args.source != "serial":
+            ready()
         last_t = time.time()
         try:
             if bank is not None:
@@ -70,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
             elif args.source == "tcp":
                 network.run_tcp(args.address, gateway, stop)
             elif args.source == "serial":
-                serial_port.run(args.device, args.baud, gateway, stop)
+                serial_port.run(args.device, args.baud, gateway, stop, ready)
             else:
                 last_t = log_file.run(args.path, rate, gateway, stop)
         except (OSError, ValueError) as exc:
@@ -78,7 +84,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         finally:
             gateway.close(last_t)
-            token.undeclare()
+            for token in tokens:
+                token.undeclare()
     return 0
 
 

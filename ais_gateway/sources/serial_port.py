@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Callable
 
 import serial
 
@@ -13,9 +14,14 @@ from ais_gateway.sources import LineBuffer, StopFlag
 log = logging.getLogger(__name__)
 
 
-def run(device: str, baud: int, gateway: Gateway, stop: StopFlag) -> None:
+def run(
+    device: str, baud: int, gateway: Gateway, stop: StopFlag, ready: Callable[[], None]
+) -> None:
+    """Read lines until stopped; ``ready`` is called once the port is open (what was sent
+    before is not ours to hear: opening the port flushes its input)."""
     with serial.serial_for_url(device, baudrate=baud, timeout=0.2) as port:
         log.info("reading NMEA from %s at %d baud", device, baud)
+        ready()
         buffer = LineBuffer()
         while not stop():
             data = port.read(4096)
