@@ -14,7 +14,10 @@ from autopilot.colregs.contact import OwnState, Target
 from autopilot.helm.command import Command
 from autopilot.planner import Planner, make_planner
 from autopilot.tracking.filters import Estimate
+from tests.encounters import steps
 from usv_wire.scenario import Colav
+
+__all__ = ["Run", "Ship", "alteration_deg", "const", "simulate", "steps"]
 
 R = math.radians
 PATH = [(0.0, 0.0), (20000.0, 0.0)]
@@ -47,17 +50,6 @@ class Ship:
 
 def const(x: float) -> Callable[[float], float]:
     return lambda _t: x
-
-
-def steps(initial: float, *changes: tuple[float, float]) -> Callable[[float], float]:
-    def at(t: float) -> float:
-        value = initial
-        for when, v in changes:
-            if t >= when:
-                value = v
-        return value
-
-    return at
 
 
 @dataclass

@@ -203,10 +203,11 @@ def _by_foreseen_duty(
         held = (np.full(len(pair), vn[0]), np.full(len(pair), ve[0]))
         if not risk(pair, judge, held)[k]:
             continue
-        if classify(pair, k, judge).role is Role.GIVE_WAY:
+        situation = classify(pair, k, judge)
+        if situation.role is Role.GIVE_WAY:
             evidence = (
                 f"at t={check.t_s:.0f} s, holding her course she would have had to keep out of "
-                f"the way of {ship} ({classify(pair, k, judge).label})"
+                f"the way of {ship} ({situation.label})"
             )
             return Departure(check, "conflicting duties", evidence)
     return None
