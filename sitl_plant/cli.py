@@ -36,9 +36,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "--duration", type=float, metavar="S", help="stop after S sim seconds (default: never)"
     )
     parser.add_argument(
-        "--realtime-until-armed",
+        "--wait-for-companion",
         action="store_true",
-        help="run at 1x until every own ship is armed (a launcher's start-up costs no sim time)",
+        help="a companion computer sets the pace: 1x with the own ships held on course and "
+        "speed by hand until armed, then never more than 1 s of sim time past its last "
+        "GUIDED setpoint, so a busy machine does not change what a run shows",
     )
     parser.add_argument("--log-level", default="INFO")
     add_zenoh_arguments(parser)
@@ -89,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
             args.speedup,
         )
         try:
-            plant.run(args.duration, stop, args.realtime_until_armed)
+            plant.run(args.duration, stop, args.wait_for_companion)
         finally:
             token.undeclare()
             plant.close()
@@ -101,7 +103,8 @@ def _report(plant: Plant) -> None:
     s = plant.stats
     log.info(
         "ran %.1f s of sim time in %.1f s wall (%.1fx; %d steps; clock slipped %.1f s); "
-        "%d truth sets published, %d MAVLink messages received",
+        "%d truth sets published, %d MAVLink messages received; waited for a companion %d "
+        "times, ran on without it %d times",
         s.sim_s,
         s.wall_s,
         s.ratio,
@@ -109,6 +112,8 @@ def _report(plant: Plant) -> None:
         s.slipped_s,
         s.truth_published,
         s.mavlink_in,
+        s.companion_waits,
+        s.companion_given_up,
     )
     for vessel in plant.world.vessels:
         x, y, psi, u, v, _ = vessel.stepper.state

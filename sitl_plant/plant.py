@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import zenoh
 
 from sitl_plant.vehicle.endpoint import VehicleEndpoint
+from sitl_plant.vehicle.firmware import GUIDED_TIMEOUT_S
 from sitl_plant.vehicle.links import SnapshotSource, VehicleLinks
 from sitl_plant.world import World
 from usv_wire import keys
@@ -23,6 +24,11 @@ log = logging.getLogger(__name__)
 TRUTH_PERIOD_S = 0.1  # 10 Hz of simulated time
 REPORT_PERIOD_WALL_S = 5.0
 MAX_LAG_WALL_S = 0.25  # further behind than this and the clock slips instead of racing
+#: With a companion setting the pace: never more than this much sim time past its last word
+#: (it streams a setpoint every 0.25 s of vehicle time and Rover stops after 3 s without one)...
+COMPANION_LEAD_S = 1.0
+#: ...but never wait longer than this for it: a companion that hangs meets Rover's timeout.
+COMPANION_WAIT_WALL_S = 1.0
 
 
 @dataclass
@@ -33,6 +39,8 @@ class PlantStats:
     truth_published: int = 0
     mavlink_in: int = 0
     slipped_s: float = 0.0
+    companion_waits: int = 0
+    companion_given_up: int = 0
 
     @property
     def ratio(self) -> float:
@@ -71,6 +79,9 @@ class Plant:
         self.stats = PlantStats()
         self._selector = selectors.DefaultSelector()
         self._watched: set[int] = set()
+        #: per vehicle: (when its companion was last heard, the wall time waiting began)
+        self._waiting: dict[int, tuple[float, float]] = {}
+        self._given_up: set[tuple[int, float]] = set()
 
     def publish_truth(self) -> None:
         for truth in self.world.truth():
@@ -102,19 +113,27 @@ class Plant:
         self,
         duration_s: float | None,
         should_stop: Callable[[], bool],
-        realtime_until_armed: bool = False,
+        wait_for_companion: bool = False,
     ) -> PlantStats:
         """Hold ``speedup`` until ``duration_s`` of sim time or ``should_stop()``.
 
-        ``realtime_until_armed``: run at 1x until every own ship is armed, so the seconds a
-        companion takes to connect and set up cost a second of sim time each, not ``speedup``.
+        ``wait_for_companion``: a companion computer sets the pace, so that what a run shows
+        does not depend on how busy the machine is. Until every own ship is armed the world
+        runs at 1x (the seconds a companion takes to connect cost a second of sim time each,
+        not ``speedup``) with each own ship held on her scenario course and speed by hand;
+        afterwards it never runs more than ``COMPANION_LEAD_S`` of sim time past a streaming
+        companion's last setpoint (waiting up to ``COMPANION_WAIT_WALL_S`` of wall time for
+        it; one that stays silent longer meets Rover's own timeout).
         """
+        if wait_for_companion:
+            self.world.conn_own_ships_by_hand()
         self.publish_truth()
-        rate = 1.0 if realtime_until_armed and not self._all_armed() else self.speedup
+        rate = 1.0 if wait_for_companion and not self._all_armed() else self.speedup
         wall0 = time.monotonic()
         sim0 = self.world.t_s
         last_report = wall0
         report_sim = sim0
+        report_waits = 0
         dt = self.world.dt
         while not should_stop():
             if duration_s is not None and self.world.t_s >= duration_s - 1e-9:
@@ -131,25 +150,64 @@ class Plant:
                 sim0 -= slip
                 self.stats.slipped_s += slip
                 target -= slip
+            behind = False
             while self.world.t_s + dt <= target + 1e-9:
+                if wait_for_companion and (behind := self._companion_behind(now)):
+                    break
                 self.step()
                 if duration_s is not None and self.world.t_s >= duration_s - 1e-9:
                     break
             self.poll_links()
             if now - last_report >= REPORT_PERIOD_WALL_S:
                 ratio = (self.world.t_s - report_sim) / (now - last_report)
+                waits = self.stats.companion_waits - report_waits
                 if ratio < 0.95 * rate:
                     log.warning(
-                        "falling behind: achieved %.1fx of the requested %.1fx", ratio, rate
+                        "falling behind: achieved %.1fx of the requested %.1fx%s",
+                        ratio,
+                        rate,
+                        f" (waited {waits} times for a companion)" if waits else "",
                     )
                 last_report, report_sim = now, self.world.t_s
+                report_waits = self.stats.companion_waits
             next_step_wall = wall0 + (self.world.t_s + dt - sim0) / rate
+            if behind:  # the world stands still while it waits: no rush to catch up after
+                self._wait(0.002)
+                wall0, sim0 = time.monotonic(), self.world.t_s
+                continue
             timeout = max(0.0, next_step_wall - time.monotonic())
             if timeout > 0:
                 self._wait(timeout)
         self.stats.sim_s = self.world.t_s
         self.stats.wall_s = time.monotonic() - wall0
         return self.stats
+
+    def _companion_behind(self, now_wall: float) -> bool:
+        """Whether a streaming companion has fallen ``COMPANION_LEAD_S`` behind the world and
+        is still worth waiting for."""
+        t = self.world.t_s
+        for endpoint in self.endpoints:
+            vehicle = endpoint.system_id
+            heard = endpoint.firmware.companion_heard_s()
+            if heard is None or t - heard < COMPANION_LEAD_S or (vehicle, heard) in self._given_up:
+                continue
+            waiting = self._waiting.get(vehicle)
+            if waiting is None or waiting[0] != heard:
+                self._waiting[vehicle] = (heard, now_wall)
+                self.stats.companion_waits += 1
+                return True
+            if now_wall - waiting[1] < COMPANION_WAIT_WALL_S:
+                return True
+            self._given_up.add((vehicle, heard))
+            self.stats.companion_given_up += 1
+            (log.warning if self.stats.companion_given_up == 1 else log.debug)(
+                "companion of vehicle %d silent for %.1f s of wall time: running on without it "
+                "(Rover stops after %.0f s without a setpoint; counted in the final report)",
+                vehicle,
+                now_wall - waiting[1],
+                GUIDED_TIMEOUT_S,
+            )
+        return False
 
     def _wait(self, timeout: float) -> None:
         """Sleep until the next step is due or a link has bytes, whichever comes first."""

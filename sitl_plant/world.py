@@ -123,6 +123,15 @@ class World:
             script=TrafficScript.from_target(target),
         )
 
+    def conn_own_ships_by_hand(self) -> None:
+        """Until its companion arms it, each own ship is held on the course and speed the
+        scenario starts her with, as by a person at the wheel: the seconds a companion takes to
+        start do not cost her way (disarmed, Rover has no thrust and she would drift to a stop)."""
+        for vessel in self.vessels:
+            if vessel.firmware is not None:
+                _, _, psi, u, _, _ = vessel.stepper.state
+                vessel.firmware.by_hand = HelmCommand(u, heading_rad=psi)
+
     @property
     def utc_s(self) -> float:
         return self.start_unix_s + self.t_s

@@ -46,7 +46,7 @@ def start_autopilot(tmp_path, port: int, endpoint: str) -> ManagedProcess:
 def running(tmp_path):
     gcs_port = free_udp_port()
     plant, port, zport = start_plant(
-        tmp_path, PATH, "--mavlink", f"udpout:127.0.0.1:{gcs_port}", "--realtime-until-armed"
+        tmp_path, PATH, "--mavlink", f"udpout:127.0.0.1:{gcs_port}", "--wait-for-companion"
     )
     endpoint = f"tcp/127.0.0.1:{zport}"
     decisions = Probe(endpoint, keys.usv_decision(MMSI), Decision)
@@ -175,7 +175,7 @@ def test_link_semantics_mission_download_and_ais_forwarding(tmp_path):
 
 
 def test_autopilot_waits_for_a_restarted_vehicle_and_takes_command_again(tmp_path):
-    plant, port, zport = start_plant(tmp_path, PATH, "--realtime-until-armed")
+    plant, port, zport = start_plant(tmp_path, PATH, "--wait-for-companion")
     endpoint = f"tcp/127.0.0.1:{zport}"
     autopilot = start_autopilot(tmp_path, port, endpoint)
     try:
@@ -195,7 +195,7 @@ def test_autopilot_waits_for_a_restarted_vehicle_and_takes_command_again(tmp_pat
             f"tcpin:127.0.0.1:{port}",
             "--zenoh-listen",
             endpoint,
-            "--realtime-until-armed",
+            "--wait-for-companion",
         ]
         plant = ManagedProcess("usv-plant", argv2, again / "plant.log")
         autopilot.wait_until(

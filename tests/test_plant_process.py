@@ -61,6 +61,15 @@ def start_plant(tmp_path: Path, text: str, *extra: str, speedup: float = SPEEDUP
     return proc, port, zport
 
 
+def velocity_setpoint(client: Client, vn: float, ve: float):
+    """SET_POSITION_TARGET_GLOBAL_INT with the velocity only, as a companion streams it."""
+    frame = mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
+    zeros = (0.0,) * 6
+    return client.codec.set_position_target_global_int_encode(
+        0, 1, 1, frame, VEL_ONLY, 0, 0, 0.0, vn, ve, *zeros
+    )
+
+
 @pytest.fixture
 def plant(tmp_path):
     proc, port, zport = start_plant(tmp_path, WINDY)
@@ -81,24 +90,7 @@ def test_companion_velocity_setpoint_heading_200(plant):
         assert client.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == 0
         heading = math.radians(200.0)
         vn, ve = 3.0 * math.cos(heading), 3.0 * math.sin(heading)
-        setpoint = client.codec.set_position_target_global_int_encode(
-            0,
-            1,
-            1,
-            mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
-            VEL_ONLY,
-            0,
-            0,
-            0.0,
-            vn,
-            ve,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-        )
+        setpoint = velocity_setpoint(client, vn, ve)
         next_send = 0.0
         start = client.sim_s
         while client.sim_s < start + 90.0:  # 4 Hz of vehicle time
@@ -199,3 +191,31 @@ def test_speedup_is_held(tmp_path):
     line = next(x for x in proc.tail().splitlines() if "of sim time" in x)
     ratio = float(line.split("(")[1].split("x")[0])
     assert ratio > 90.0, line
+
+
+def test_a_companion_sets_the_pace_and_the_boat_keeps_her_way_until_armed(tmp_path):
+    """``--wait-for-companion`` at 100x: until armed the own ship holds her scenario speed (by
+    hand, not drifting to a stop); armed, the world waits for a companion that falls silent
+    (1 s of sim time past its last setpoint, where 100x would run 50 s in half a second), and
+    after a second of wall time runs on without it, so Rover's own timeout stops the boat."""
+    proc, port, _ = start_plant(tmp_path, CALM, "--wait-for-companion", speedup=100)
+    client = Client(f"tcp:127.0.0.1:{port}")
+    try:
+        client.wait_heartbeat()
+        for msg_id in (33, 74, 2):
+            assert client.set_interval(msg_id, 10.0) == 0
+        client.pump(lambda: client.sim_s > 3.0)
+        assert client.last["VFR_HUD"].groundspeed == pytest.approx(5.0, abs=0.3)
+        assert client.command(mavlink.MAV_CMD_DO_SET_MODE, 1, 15) == 0
+        assert client.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == 0
+        sent_at = client.sim_s
+        client.send(velocity_setpoint(client, 5.0, 0.0))
+        client.pump(timeout_s=0.5)  # silent for 0.5 s of wall time: 50 s of sim time at 100x
+        assert client.sim_s - sent_at <= 1.5
+        texts = client.seen["STATUSTEXT"]
+        assert client.pump(lambda: any("3secs" in t.text for t in texts), 10.0)
+        assert client.sim_s - sent_at >= 3.0
+    finally:
+        client.close()
+        assert proc.stop() == 0
+    assert "ran on without it 1 times" in proc.tail()

@@ -147,7 +147,7 @@ def run(
             f"tcpin:127.0.0.1:{mav_port}",
             "--mavlink",
             f"udpout:127.0.0.1:{tlog_port}",
-            "--realtime-until-armed",
+            "--wait-for-companion",
             *zen,
         ],
         "usv-ais": [

@@ -84,8 +84,12 @@ class Firmware:
         self._guided_target: tuple[float, float] = (0.0, 0.0)
         self._guided_command = HelmCommand(0.0)
         self._last_setpoint_t = -math.inf
+        self._commanded_since_t = -math.inf  # armed in GUIDED at this time: a setpoint is due
         self._auto_speed: float | None = None
         self.home_ne: tuple[float, float] = (0.0, 0.0)
+        #: The helm while disarmed: None (no thrust, as Rover), or a person at the wheel
+        #: holding a course and speed until the companion computer arms the boat.
+        self.by_hand: HelmCommand | None = None
 
     # -- modes and arming -------------------------------------------------------------------
 
@@ -110,6 +114,7 @@ class Firmware:
         self.mode = mode
         if mode is Mode.GUIDED:
             self.guided = Guided.NONE
+            self._commanded_since_t = t_s
         if mode is Mode.AUTO:
             self._auto_speed = None
         return True
@@ -123,6 +128,7 @@ class Firmware:
             return "PreArm: still initialising"
         if not self.armed:
             self.events.append(Event("Arming motors"))
+            self._commanded_since_t = t_s
         self.armed = True
         return None
 
@@ -132,6 +138,15 @@ class Firmware:
         self.armed = False
 
     # -- GUIDED setpoints ---------------------------------------------------------------------
+
+    def companion_heard_s(self) -> float | None:
+        """When a companion streaming GUIDED setpoints last spoke (its last setpoint, or the
+        arming or switch to GUIDED that made one due); None when none is due: disarmed, in
+        another mode, or going to a GUIDED position (which needs no stream)."""
+        streaming = (Guided.NONE, Guided.HEADING, Guided.TURN_RATE)
+        if not self.armed or self.mode is not Mode.GUIDED or self.guided not in streaming:
+            return None
+        return max(self._last_setpoint_t, self._commanded_since_t)
 
     def set_guided_heading(self, heading_rad: float, speed_m_s: float, t_s: float) -> None:
         self.guided = Guided.HEADING
@@ -170,7 +185,9 @@ class Firmware:
 
     def helm(self, t_s: float, state: State) -> HelmCommand | None:
         """The command for the next physics step; None means no thrust and rudder amidships."""
-        if not self.armed or self.mode in (Mode.MANUAL, Mode.INITIALISING):
+        if not self.armed:
+            return self.by_hand
+        if self.mode in (Mode.MANUAL, Mode.INITIALISING):
             return None
         if self.mode is Mode.HOLD:
             return HelmCommand(0.0)
