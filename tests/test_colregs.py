@@ -40,6 +40,24 @@ def test_cpa_same_velocity_never_changes_and_past_is_negative():
     assert cpa((0.0, 0.0), (5.0, 0.0), (-500.0, 50.0), (-5.0, 0.0)).tcpa_s < 0
 
 
+def test_a_contact_widens_by_the_hand_worked_sigma_and_the_own_drift():
+    """The hand-worked P(10 s) = [[5, 2], [2, 2]] of test_tracking (eigenvalues 6 and 1) with
+    an own drift of 0.1 m/s (1 m after 10 s): sqrt(6 + 1) = sqrt(7), at one time or many."""
+    est = Estimate(
+        1000.0,
+        0.0,
+        -5.0,
+        0.0,
+        np.eye(2),
+        velocity_cov=np.array([[0.02, 0.01], [0.01, 0.01]]),
+        pos_vel_cov=np.array([[0.1, 0.05], [0.05, 0.0]]),
+    )
+    own = OwnState(0.0, 0.0, 0.0, 0.0, 0.0, 5.0)
+    c = contact(own, Motion(0.0, 5.0, True), Target(1, est), 500.0, 0.0, 50.0)
+    assert c.sigma_at(10.0, 0.1) == pytest.approx(math.sqrt(7.0))
+    np.testing.assert_allclose(c.sigma_m(np.array([0.0, 10.0]), 0.1), [1.0, math.sqrt(7.0)])
+
+
 def place(bearing_deg: float, distance: float = 1000.0) -> tuple[float, float]:
     b = R(bearing_deg)
     return distance * math.cos(b), distance * math.sin(b)

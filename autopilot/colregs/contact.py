@@ -78,6 +78,9 @@ class Contact:
     beta_o_deg: float  # relative bearing of the own ship from the ship's course, [0, 360)
     now: Cpa  # on the own motion
     safe_m: float  # the distance to keep from her
+    #: the track's covariance as floats, (P_pp, P_pv + P_vp, P_vv) by (00, 01, 11): read at
+    #: every candidate of every tick, so taken out of numpy once
+    spread: tuple[float, ...]
 
     @property
     def ne(self) -> tuple[float, float]:
@@ -113,15 +116,22 @@ class Contact:
         P_vv``, and the own ship's drift off her steered course (``own_sigma_m_s`` times dt:
         wind and current put her COG a degree or two off the course ordered, which over minutes
         of a slow, shallow closing moves the CPA by tens of metres), for many times at once."""
-        e = self.estimate
         dt = np.atleast_1d(np.asarray(dt_s, dtype=float))
-        cross = e.pos_vel_cov + e.pos_vel_cov.T
-        a, b, d = (
-            e.position_cov[i, j] + dt * cross[i, j] + dt * dt * e.velocity_cov[i, j]
-            for i, j in ((0, 0), (0, 1), (1, 1))
-        )
+        p00, p01, p11, c00, c01, c11, v00, v01, v11 = self.spread
+        a = p00 + dt * (c00 + dt * v00)
+        b = p01 + dt * (c01 + dt * v01)
+        d = p11 + dt * (c11 + dt * v11)
         largest = 0.5 * (a + d) + np.sqrt(0.25 * (a - d) ** 2 + b * b)
         return np.sqrt(np.maximum(largest, 0.0) + (own_sigma_m_s * dt) ** 2)
+
+    def sigma_at(self, dt_s: float, own_sigma_m_s: float = 0.0) -> float:
+        """``sigma_m`` at one time, without numpy."""
+        p00, p01, p11, c00, c01, c11, v00, v01, v11 = self.spread
+        a = p00 + dt_s * (c00 + dt_s * v00)
+        b = p01 + dt_s * (c01 + dt_s * v01)
+        d = p11 + dt_s * (c11 + dt_s * v11)
+        largest = 0.5 * (a + d) + math.sqrt(0.25 * (a - d) ** 2 + b * b)
+        return math.sqrt(max(largest, 0.0) + (own_sigma_m_s * dt_s) ** 2)
 
 
 def contact(
@@ -149,4 +159,12 @@ def contact(
         beta_o_deg=beta_o,
         now=cpa(own.ne, motion.velocity, ne, (est.vn_m_s, est.ve_m_s)),
         safe_m=max(safe_distance_m, ship_lengths * length),
+        spread=_spread(est),
     )
+
+
+def _spread(e: Estimate) -> tuple[float, ...]:
+    (p00, p01), (_, p11) = e.position_cov.tolist()
+    (x00, x01), (x10, x11) = e.pos_vel_cov.tolist()
+    (v00, v01), (_, v11) = e.velocity_cov.tolist()
+    return (p00, p01, p11, 2.0 * x00, x01 + x10, 2.0 * x11, v00, v01, v11)

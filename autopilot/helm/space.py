@@ -115,13 +115,12 @@ def predict(space: Space, c: Contact) -> Prediction:
         tau = np.clip(tcpa, 0.0, horizon_s)
         return np.hypot(rn + wn * tau, re + we * tau), tau
 
-    def narrowed(horizon_s: float) -> np.ndarray:
-        d, tau = distance(horizon_s)
+    def narrowed(d: np.ndarray, tau: np.ndarray) -> np.ndarray:
         return d - space.sigmas * c.sigma_m(tau, space.own_sigma_m_s)
 
-    passing = narrowed(space.horizon_s)
-    risk_passing = narrowed(space.risk_horizon_s)
-    nominal = distance(space.risk_horizon_s)[0]
+    passing = narrowed(*distance(space.horizon_s))
+    nominal, risk_tau = distance(space.risk_horizon_s)
+    risk_passing = narrowed(nominal, risk_tau)
     # the own ship's place in the contact's frame: p = own - contact, moving at -w
     h = c.course_rad
     hn, he = np.cos(h), np.sin(h)
