@@ -149,6 +149,28 @@ def test_the_book_holds_a_situation_then_releases_it_past_and_clear():
     assert 7 not in book.update(211.0, (0.0, 0.0), NORTH, planned, {7: gone})
 
 
+def test_a_ship_just_abeam_is_not_yet_past():
+    """Head-on, 600 m off to port: 100 m astern of the beam her CPA is 10 s behind (r = (-100,
+    -600), w = (-10, 0): TCPA = -(r.w)/|w|^2 = -10 s), inside a track's error of it; 400 m
+    astern it is 40 s behind, and she is past."""
+    planned = (5.0, 0.0)
+
+    def abeam(north_m: float):
+        target = Target(7, est((north_m, -600.0), 180.0, 5.0), None, 80.0)
+        return contact(OWN, NORTH, target, 500.0, 4.0, 100.0)
+
+    book = EncounterBook(Colav())
+    book.update(0.0, (0.0, 0.0), NORTH, planned, {7: seen(0.0, 180.0, 5.0, d=3000.0)})
+    just = abeam(-100.0)
+    assert just.now.tcpa_s == pytest.approx(-10.0)
+    for t in (100.0, 115.0, 130.0):
+        assert 7 in book.update(t, (0.0, 0.0), NORTH, planned, {7: just})
+    well = abeam(-400.0)
+    assert well.now.tcpa_s == pytest.approx(-40.0)
+    assert 7 in book.update(140.0, (0.0, 0.0), NORTH, planned, {7: well})
+    assert 7 not in book.update(151.0, (0.0, 0.0), NORTH, planned, {7: well})
+
+
 def test_a_situation_classified_on_an_unsettled_course_is_classified_again():
     """While the boat is still turning onto her course the planned course stands for it; once
     settled, the situation is made again (the old planner latched 'crossing-stand-on' for a

@@ -29,3 +29,31 @@ def test_a_manoeuvre_is_held_at_least_a_minute_and_never_swings_back_and_forth()
     assert all(a >= first_alteration - 2.0 for t, a in courses if t < t_made + 60.0)
     for (t1, a1), (t2, a2) in itertools.pairwise(courses):
         assert not (t2 - t1 <= 10.0 and abs(a2 - a1) > 45.0), (t1, a1, t2, a2)
+
+
+def test_the_manoeuvre_is_held_until_she_is_past_even_where_another_duty_pulls_back():
+    """A ship crossing from starboard (CPA 0 at t = 1440 s had both held on) and a faster one
+    overtaking from astern, whom the USV stands on for. Once turned for the crosser, the old
+    helm eased back to its stand-on course at t = 924 s, while she was still closing on the
+    course held, because the course back was predicted to pass her clear; in a run with AIS
+    tracks the prediction then moved and the USV turned out again: a zig-zag, and a stand-on
+    ship changing course twice. Rule 8(d): while the USV stands on for the overtaker, held
+    until she is past (on the course held, the range opening: her TCPA worked by hand from the
+    bench's straight lines); eased step by step as ever once the overtaker is gone."""
+    run = simulate(
+        [
+            Ship(1, 7200.0, 7200.0, const(270.0), const(5.0)),
+            Ship(2, -4860.0, 0.0, const(0.0), const(8.0)),
+        ],
+        1500,
+    )
+    made = run.first(lambda c: c.behaviour == "give-way-starboard")
+    assert made is not None and turned(made[1]) >= 30.0
+    eased = run.first(lambda c: c.behaviour.startswith("give-way") and turned(c) < 20.0)
+    assert eased is not None and eased[0] > made[0]
+    t, north, east, heading = run.own[int(eased[0]) - 1]  # the last second on the course held
+    rn, re = 7200.0 - north, (7200.0 - 5.0 * t) - east  # the crosser, due west at 5 m/s
+    vn, ve = -5.0 * math.cos(math.radians(heading)), -5.0 - 5.0 * math.sin(math.radians(heading))
+    tcpa = -(rn * vn + re * ve) / (vn * vn + ve * ve)
+    standing_on = any(r.startswith("17") for r in eased[1].rules)  # for the overtaker, still
+    assert tcpa <= 1.0 or not standing_on, (eased[0], tcpa, eased[1].reason)

@@ -3,8 +3,12 @@ regression test per defect of the old planner, on the kinematic bench (``tests.h
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
+import numpy as np
+
+from autopilot.colregs.contact import Target
 from tests.helm_sim import Ship, alteration_deg, const, simulate, steps
 
 
@@ -40,3 +44,29 @@ def test_rule_17b_binds_whatever_the_give_way_ship_does():
     acted = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
     assert acted is not None and acted[1].tcpa_s is not None and acted[1].tcpa_s > 60.0
     assert run.min_separation(7) > 150.0
+
+
+class Uncertain(Ship):
+    """A ship whose track is unsure of her velocity (0.2 m/s sigma, as an AIS track minutes
+    after a report can be): 144 m of doubt about where she will be in 12 minutes."""
+
+    def target(self, t: float) -> Target:
+        target = super().target(t)
+        estimate = dataclasses.replace(target.estimate, velocity_cov=np.eye(2) * 0.04)
+        return dataclasses.replace(target, estimate=estimate)
+
+
+def test_a_stand_on_ship_leaves_her_course_for_another_only_for_a_risk_beyond_doubt():
+    """Stand-on for a ship from port (CPA 0 at t = 720 s), and a head-on ship 8.5 km ahead
+    closing at 10 m/s, whose passing at the 12-min horizon (range - 7200 m) falls inside the
+    500 m safe distance at range 7700 m (t = 80 s) on her track, but beyond doubt (with her
+    track's 144 m sigma then) only below 7556 m (t = 94 s). Leaving the stand-on course when
+    only the doubt brought her in (at t = 72 s in a grid run, for a ship that would have passed
+    540 m off) is a 17(a)(i) violation; giving way to her once the risk is sure is not."""
+    crosser = Ship(1, 3600.0, -3600.0, const(90.0), const(5.0))
+    meeter = Uncertain(2, 8500.0, 0.0, const(180.0), const(5.0))
+    run = simulate([crosser, meeter], 300)
+    turn = run.first(lambda c: abs(turned(c)) >= 1.0)
+    assert turn is not None and turned(turn[1]) > 0.0, "gives way to the head-on ship"
+    range_then = 8500.0 - 10.0 * turn[0]
+    assert range_then < 7600.0, (turn[0], range_then)

@@ -27,6 +27,7 @@ from autopilot.geometry import wrap_pi
 from usv_wire.scenario import Colav
 
 CLEAR_S = 10.0
+PAST_S = 30.0  # the CPA this far behind on the motion now before she counts as past
 EASE_RAD = math.radians(1.0)  # a smaller change than this of the alteration held is no easing
 SPEED_EASE_M_S = 0.05
 #: After a ship is past and clear, a new encounter with her begins only inside her safe
@@ -198,12 +199,15 @@ class EncounterBook:
         (overtaking: the own ship her safe distance ahead of her, however far abeam; being
         overtaken: the overtaker forward of the own beam, or the range beyond twice the safe
         distance);
-        and clear: the way back to the path (the planned motion) is no risk with her."""
+        and clear: the way back to the path (the planned motion) is no risk with her. Opening
+        means the CPA ``PAST_S`` behind, not only just behind: a track's TCPA can be ten seconds
+        out, and a USV that turned back towards a head-on ship's stern as soon as its track put
+        her abeam, 10 s before she was, had the range closing again before it ever opened."""
         if self.risky(own_ne, planned_v, c):
             return False
         own_v = motion.velocity
         relative = math.hypot(c.velocity[0] - own_v[0], c.velocity[1] - own_v[1])
-        opening = c.now.tcpa_s < 0.0 and relative > OPENING_M_S and c.range_m > c.safe_m
+        opening = c.now.tcpa_s < -PAST_S and relative > OPENING_M_S and c.range_m > c.safe_m
         if e.situation is Situation.OVERTAKING:  # 13(d): finally past, her safe distance ahead
             past = c.range_m * math.cos(math.radians(c.beta_o_deg)) >= c.safe_m
         elif e.situation is Situation.OVERTAKEN:

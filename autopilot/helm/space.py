@@ -97,7 +97,10 @@ class Prediction:
 
     passing_m: np.ndarray  # within the safe-passing horizon, narrowed by the track's uncertainty
     risk_passing_m: np.ndarray  # the same within the risk horizon (rule 7, as the encounters)
-    nominal_m: np.ndarray  # within the risk horizon, not narrowed: the passing on the tracks
+    #: within the risk horizon, widened by her track's uncertainty (not the own ship's drift,
+    #: a margin of safety rather than a doubt about her): a passing inside a distance even so
+    #: is inside it beyond doubt
+    widened_m: np.ndarray
     tcpa_s: np.ndarray
     crosses_ahead_m: np.ndarray  # how far ahead of her the own ship crosses her course line
     #                             (negative: astern; -inf: never within the horizon)
@@ -115,12 +118,11 @@ def predict(space: Space, c: Contact) -> Prediction:
         tau = np.clip(tcpa, 0.0, horizon_s)
         return np.hypot(rn + wn * tau, re + we * tau), tau
 
-    def narrowed(d: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        return d - space.sigmas * c.sigma_m(tau, space.own_sigma_m_s)
-
-    passing = narrowed(*distance(space.horizon_s))
+    passing, tau = distance(space.horizon_s)
+    passing = passing - space.sigmas * c.sigma_m(tau, space.own_sigma_m_s)
     nominal, risk_tau = distance(space.risk_horizon_s)
-    risk_passing = narrowed(nominal, risk_tau)
+    narrowing = space.sigmas * c.sigma_m(risk_tau, space.own_sigma_m_s)
+    widening = space.sigmas * c.sigma_m(risk_tau)  # her track's doubt only
     # the own ship's place in the contact's frame: p = own - contact, moving at -w
     h = c.course_rad
     hn, he = np.cos(h), np.sin(h)
@@ -134,7 +136,7 @@ def predict(space: Space, c: Contact) -> Prediction:
     ahead = np.where(crossing, along, -np.inf)
     if c.speed_m_s < 0.25:  # a ship barely moving has no course line to speak of
         ahead = np.full(len(space), -np.inf)
-    return Prediction(passing, risk_passing, nominal, tcpa, ahead)
+    return Prediction(passing, nominal - narrowing, nominal + widening, tcpa, ahead)
 
 
 def passing_side(space: Space, c: Contact) -> np.ndarray:

@@ -10,10 +10,12 @@
 Each vetoes, for its ships: an alteration to the wrong side of the course the own ship steered
 when the risk arose; while the risk on that course remains, any action short of substantial
 (``min_alteration_deg``, or ``speed_fraction`` of the planned speed where the rule allows a
-speed action); once a manoeuvre is made, taking it back before the ship is past and clear
-(by more than ``hold_tolerance_deg``, or speed back above what was taken off); crossing her
-course line less than her safe distance ahead of her where the rule forbids crossing ahead. All
-bind at the levels of the rules themselves and are dropped only under rule 2(b)."""
+speed action); once a manoeuvre is made, taking it back before the ship is past and clear (by
+more than ``hold_tolerance_deg``, or speed back above what was taken off), unless eased step by
+step while she stays clear (and, while the own ship stands on for another, she is past);
+crossing her course line less than her safe distance ahead of her where the rule forbids
+crossing ahead. All bind at the levels of the rules themselves and are dropped only under
+rule 2(b)."""
 
 from __future__ import annotations
 
@@ -104,11 +106,15 @@ class GiveWay:
         side = 1.0 if self.starboard_only else e.side
         if side != 0.0:  # never to the wrong side, nor back across the course steered at first risk
             veto |= side * alteration < -SIDE_TOLERANCE_RAD
-        # once made, the manoeuvre is held, then eased step by step while the ship stays clear
+        # once made, the manoeuvre is held, then eased step by step while she stays clear;
+        # while the own ship stands on for another ship, not before she is past (the range
+        # opening on the motion now): easing on a prediction that she would pass clear anyway
+        # swung the USV back to its stand-on course and out again when the tracks moved
+        past = not ctx.standing_on or ctx.contacts[e.mmsi].now.tcpa_s <= 0.0
         clear = ctx.predictions[e.mmsi].passing_m >= max(
             ctx.colav.safe_passing.ease_clear_m, e_safe(ctx, e)
         )
-        may_ease = clear & e.may_ease(ctx.t_s, t.hold_s, t.review_s)
+        may_ease = clear & (past and e.may_ease(ctx.t_s, t.hold_s, t.review_s))
         if e.side != 0.0:
             eased = e.side * alteration < e.held_rad - math.radians(t.hold_tolerance_deg)
             veto |= eased & ~may_ease
@@ -148,9 +154,12 @@ class GiveWay:
 
 
 def firm_risk(ctx: HelmContext, c: Contact, own_v: tuple[float, float]) -> bool:
-    """A risk on the tracks themselves (her passing inside her safe distance, not only inside
-    it by the tracks' uncertainty): what a conflict of duties is to be made of."""
-    now, passing = passing_m(ctx.own.ne, own_v, c, ctx.colav.risk.tcpa_s, 0.0)
+    """A risk beyond doubt: her passing inside her safe distance even at the far end of her
+    track's uncertainty (widened, where the risk of rule 7 narrows), which is what a conflict
+    of duties is to be made of. Acting for a ship only the uncertainty brought near, a stand-on
+    USV left her course for a head-on ship 7.7 km off that would have passed 540 m clear."""
+    r = ctx.colav.risk
+    now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, -r.widen_by_sigma)
     return now.closing and passing < c.safe_m
 
 

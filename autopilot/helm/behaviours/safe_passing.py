@@ -4,8 +4,8 @@ the risk horizon, and room is preferred up to the distance at which risk begins,
 longer safe-passing horizon. For a ship the own ship stands on for, the veto binds only once
 the stand-on duty is relaxed (she is the give-way vessel's to clear while the own ship keeps her
 course, rule 17(a)(i)); for any other ship while the own ship stands on, only a passing inside
-her safe distance on the tracks themselves, not by their uncertainty alone, is vetoed (a
-conflict of duties is not made out of a doubtful risk). A ship not in hand: no candidate may
+her safe distance beyond doubt (even widened by the tracks' uncertainty) is vetoed (a conflict
+of duties is not made out of a doubtful risk). A ship not in hand: no candidate may
 bring her into risk of collision within the risk horizon (the way back to the path must not
 open a new encounter); a ship further off in time is the encounter book's to take in hand when
 she comes, not a reason to steer off the path unbidden. Holding on brings no ship not in hand
@@ -48,10 +48,11 @@ class SafePassing:
                 continue
             keeping = e.situation.role is Role.STAND_ON and not e.acting
             room = np.clip((max(comfort, c.safe_m) - p.passing_m) / max(comfort, c.safe_m), 0, 1)
-            # while the own ship keeps her course for another ship, a doubtful passing (inside
-            # the safe distance only by the track's uncertainty) makes no conflict of duties
+            # while the own ship keeps her course for another ship, only a passing inside the
+            # safe distance beyond doubt (even at the far end of the tracks' uncertainty) makes
+            # a conflict of duties (as give_way.firm_risk)
             doubtful = not keeping and ctx.standing_on
-            inside = (p.nominal_m if doubtful else p.risk_passing_m) < c.safe_m
+            inside = (p.widened_m if doubtful else p.risk_passing_m) < c.safe_m
             out.append(
                 Opinion(
                     f"safe passing {mmsi}",
