@@ -9,6 +9,7 @@ import socket
 import sys
 import threading
 import time
+from collections.abc import Callable
 
 import pytest
 
@@ -44,6 +45,21 @@ def start_gateway(tmp_path, *args: str) -> tuple[ManagedProcess, str]:
     return proc, endpoint
 
 
+#: One position report, to prove the way through the gateway before the feed is sent.
+PING = next(x for x in FEED if x.startswith("!AIVDM,1,1,") and x.split(",")[5][0] in "123")
+
+
+def prove_route(send: Callable[[bytes], object], probe: Probe) -> None:
+    """Send ``PING`` until it arrives, then forget it. A liveliness token says the gateway is
+    up, not that its publisher has heard of our subscriber yet: a serial run published all 141
+    positions before it had, and the probe saw none of them."""
+    deadline = time.monotonic() + 20.0
+    while not probe.wait_for(bool, 0.5):
+        assert time.monotonic() < deadline, "no report came through the gateway"
+        send((PING + "\r\n").encode())
+    probe.clear()
+
+
 def expected_positions() -> int:
     return 141  # gpsdecode: 116 type 1 + 21 type 3 + 7 type 18, less 3 without a position
 
@@ -57,6 +73,7 @@ def test_udp_source_delivers_to_zenoh(tmp_path):
         probe.wait_connected(keys.alive("ais", "udp"))
         status.wait_connected(keys.alive("ais", "udp"))
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+            prove_route(lambda data: sock.sendto(data, ("127.0.0.1", port)), probe)
             for i in range(0, len(FEED), 3):  # several lines per datagram, as receivers do
                 sock.sendto(("\r\n".join(FEED[i : i + 3]) + "\r\n").encode(), ("127.0.0.1", port))
                 time.sleep(0.0005)
@@ -172,8 +189,10 @@ def test_serial_source_on_a_pseudo_terminal(tmp_path):
     probe = Probe(endpoint, keys.AIS_POSITION_ALL, AisPosition)
     try:
         probe.wait_connected(keys.alive("ais", "serial"))
+        prove_route(lambda data: os.write(master, data), probe)
         os.write(master, ("\r\n".join(FEED) + "\r\n").encode())
         assert probe.wait_for(lambda items: len(items) >= expected_positions())
+        assert len(probe.items) == expected_positions()
         assert {p.source for p in probe.items} == {"serial"}
     finally:
         probe.close()

@@ -17,14 +17,20 @@ from tests.test_report import check_run_folder
 
 SPEEDUP = "60"  # the basic encounters are light; the paper's scenario runs at the default
 BASELINE = pytest.mark.slow  # Table III through the processes once by default (head-on)
+#: The crossings through the processes under ``slow`` too (the default run must stay well
+#: under 10 minutes, and the plant now waits for an autopilot that cannot keep 60x, so each
+#: run costs more than its 15 s); both are judged in every scenario table (``benchmarks
+#: scenarios``) and on the kinematic bench (tests/test_rule15_*, tests/test_rule17_*).
+CROSSING = pytest.mark.slow
 CASES = [
     ("head_on", "paper", "head-on"),
     ("head_on", "colregs", "head-on"),
     pytest.param("crossing_give_way", "paper", "crossing-give-way", marks=BASELINE),
-    ("crossing_give_way", "colregs", "crossing-give-way"),
+    pytest.param("crossing_give_way", "colregs", "crossing-give-way", marks=CROSSING),
     pytest.param("overtaking", "paper", "overtaking", marks=BASELINE),
     ("overtaking", "colregs", "overtaking"),
-    ("crossing_stand_on", "colregs", "crossing-stand-on"),  # Table III has no rule 17(a)(ii)
+    # Table III has no rule 17(a)(ii)
+    pytest.param("crossing_stand_on", "colregs", "crossing-stand-on", marks=CROSSING),
     ("being_overtaken", "colregs", "being-overtaken"),
 ]
 

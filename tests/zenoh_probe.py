@@ -48,6 +48,10 @@ class Probe(Generic[T]):
             time.sleep(0.02)
         return False
 
+    def clear(self) -> None:
+        with self._lock:
+            self.items.clear()
+
     def close(self) -> None:
         self.subscriber.undeclare()
         self.session.close()
