@@ -339,3 +339,18 @@ def test_unknown_messages_are_counted_not_fatal(bench):
     assert bench.endpoint.unknown["RC_CHANNELS_OVERRIDE"] == 2
     bench.gcs.send(codec.param_request_list_encode(7, 1), 0.0)  # for another vehicle
     assert bench.gcs.take("PARAM_VALUE") == []
+
+
+def test_held_by_hand_until_first_armed_then_never_again(bench):
+    """``--wait-for-companion``: before arming she keeps her scenario's 5 m/s (disarmed, Rover
+    has no thrust and she drifts); armed, the stream is due from then; disarmed later by a
+    ground station she has no thrust, not the hand on the wheel back."""
+    bench.world.conn_own_ships_by_hand()
+    bench.run(30.0)
+    assert bench.vessel.stepper.state[3] == pytest.approx(5.0, abs=0.2)
+    guided_armed(bench)
+    assert bench.firmware.companion_heard_s() == pytest.approx(bench.world.t_s)
+    assert bench.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0) == 0
+    assert bench.firmware.companion_heard_s() is None
+    bench.run(120.0)
+    assert bench.vessel.stepper.state[3] < 1.0

@@ -88,7 +88,7 @@ class Firmware:
         self._auto_speed: float | None = None
         self.home_ne: tuple[float, float] = (0.0, 0.0)
         #: The helm while disarmed: None (no thrust, as Rover), or a person at the wheel
-        #: holding a course and speed until the companion computer arms the boat.
+        #: holding a course and speed until the companion computer first arms the boat.
         self.by_hand: HelmCommand | None = None
 
     # -- modes and arming -------------------------------------------------------------------
@@ -130,6 +130,7 @@ class Firmware:
             self.events.append(Event("Arming motors"))
             self._commanded_since_t = t_s
         self.armed = True
+        self.by_hand = None  # handed over for good: disarmed later, she has no thrust
         return None
 
     def disarm(self) -> None:
