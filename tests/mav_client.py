@@ -8,6 +8,19 @@ from collections.abc import Callable
 
 from usv_wire.mavlink_io import Message, Transport, mavlink
 
+VEL_ONLY = 3559  # SET_POSITION_TARGET type_mask: position, acceleration, yaw and yaw rate ignored
+
+
+def velocity_target(
+    codec: mavlink.MAVLink, vn: float, ve: float, mask: int = VEL_ONLY, yaw: float = 0.0
+) -> Message:
+    """SET_POSITION_TARGET_GLOBAL_INT with a velocity (and, unmasked, a yaw), as a companion
+    streams it; ``codec`` is the sender's."""
+    frame = mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
+    return codec.set_position_target_global_int_encode(
+        0, 1, 1, frame, mask, 0, 0, 0.0, vn, ve, 0.0, 0.0, 0.0, 0.0, yaw, 0.0
+    )
+
 
 class Client:
     def __init__(self, url: str, system_id: int = 254, component_id: int = 191) -> None:

@@ -54,7 +54,7 @@ def test_a_contact_widens_by_the_hand_worked_sigma_and_the_own_drift():
     )
     own = OwnState(0.0, 0.0, 0.0, 0.0, 0.0, 5.0)
     c = contact(own, Motion(0.0, 5.0, True), Target(1, est), 500.0, 0.0, 50.0)
-    assert c.sigma_at(10.0, 0.1) == pytest.approx(math.sqrt(7.0))
+    assert float(c.sigma_m(10.0, 0.1)) == pytest.approx(math.sqrt(7.0))
     np.testing.assert_allclose(c.sigma_m(np.array([0.0, 10.0]), 0.1), [1.0, math.sqrt(7.0)])
 
 

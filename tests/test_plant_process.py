@@ -14,14 +14,13 @@ import pytest
 import zenoh
 
 from tests.conftest import CALM
-from tests.mav_client import Client
+from tests.mav_client import Client, velocity_target
 from usv_sitl.processes import ManagedProcess, free_port
 from usv_wire import keys
 from usv_wire.mavlink_io import mavlink
 from usv_wire.schemas import Truth
 from usv_wire.session import ZenohOptions
 
-VEL_ONLY = 3559
 SPEEDUP = 20
 
 WINDY = (
@@ -61,15 +60,6 @@ def start_plant(tmp_path: Path, text: str, *extra: str, speedup: float = SPEEDUP
     return proc, port, zport
 
 
-def velocity_setpoint(client: Client, vn: float, ve: float):
-    """SET_POSITION_TARGET_GLOBAL_INT with the velocity only, as a companion streams it."""
-    frame = mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
-    zeros = (0.0,) * 6
-    return client.codec.set_position_target_global_int_encode(
-        0, 1, 1, frame, VEL_ONLY, 0, 0, 0.0, vn, ve, *zeros
-    )
-
-
 @pytest.fixture
 def plant(tmp_path):
     proc, port, zport = start_plant(tmp_path, WINDY)
@@ -90,7 +80,7 @@ def test_companion_velocity_setpoint_heading_200(plant):
         assert client.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == 0
         heading = math.radians(200.0)
         vn, ve = 3.0 * math.cos(heading), 3.0 * math.sin(heading)
-        setpoint = velocity_setpoint(client, vn, ve)
+        setpoint = velocity_target(client.codec, vn, ve)
         next_send = 0.0
         start = client.sim_s
         while client.sim_s < start + 90.0:  # 4 Hz of vehicle time
@@ -209,7 +199,7 @@ def test_a_companion_sets_the_pace_and_the_boat_keeps_her_way_until_armed(tmp_pa
         assert client.command(mavlink.MAV_CMD_DO_SET_MODE, 1, 15) == 0
         assert client.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == 0
         sent_at = client.sim_s
-        client.send(velocity_setpoint(client, 5.0, 0.0))
+        client.send(velocity_target(client.codec, 5.0, 0.0))
         client.pump(timeout_s=0.5)  # silent for 0.5 s of wall time: 50 s of sim time at 100x
         assert client.sim_s - sent_at <= 1.5
         texts = client.seen["STATUSTEXT"]

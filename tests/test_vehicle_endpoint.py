@@ -10,9 +10,9 @@ import pytest
 from sitl_plant.dynamics import course_over_ground
 from sitl_plant.vehicle.firmware import Mode
 from tests.conftest import Bench, calm_scenario
+from tests.mav_client import VEL_ONLY, velocity_target
 from usv_wire.mavlink_io import mavlink
 
-VEL_ONLY = 3559  # position, acceleration, yaw and yaw rate ignored
 VEL_YAW = 0b100111000111  # position, acceleration and yaw rate ignored: 2503
 
 
@@ -20,27 +20,6 @@ def guided_armed(bench: Bench) -> None:
     bench.run(1.5)
     assert bench.command(mavlink.MAV_CMD_DO_SET_MODE, 1, Mode.GUIDED) == 0
     assert bench.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == 0
-
-
-def velocity_target(bench: Bench, vn: float, ve: float, mask: int = VEL_ONLY, yaw: float = 0.0):
-    return bench.gcs.codec.set_position_target_global_int_encode(
-        0,
-        1,
-        1,
-        mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
-        mask,
-        0,
-        0,
-        0.0,
-        vn,
-        ve,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        yaw,
-        0.0,
-    )
 
 
 def stream(bench: Bench, msg, seconds: float, rate_hz: float = 4.0) -> None:
@@ -236,7 +215,7 @@ def test_auto_follows_the_mission_and_reports_reached_items(bench):
 def test_velocity_only_setpoint_drives_forward_on_atan2_heading(bench):
     guided_armed(bench)
     heading = math.radians(200.0)
-    msg = velocity_target(bench, 3.0 * math.cos(heading), 3.0 * math.sin(heading))
+    msg = velocity_target(bench.gcs.codec, 3.0 * math.cos(heading), 3.0 * math.sin(heading))
     stream(bench, msg, 60.0)
     state = bench.vessel.stepper.state
     assert math.degrees(state[2]) == pytest.approx(200.0, abs=1.0)
@@ -248,7 +227,7 @@ def test_velocity_only_setpoint_drives_forward_on_atan2_heading(bench):
 
 def test_velocity_and_yaw_with_negative_vx_goes_astern(bench):
     guided_armed(bench)
-    msg = velocity_target(bench, -1.0, 0.0, VEL_YAW, yaw=0.0)
+    msg = velocity_target(bench.gcs.codec, -1.0, 0.0, VEL_YAW, yaw=0.0)
     stream(bench, msg, 40.0)
     state = bench.vessel.stepper.state
     assert state[3] == pytest.approx(-1.0, abs=0.1)
@@ -257,7 +236,7 @@ def test_velocity_and_yaw_with_negative_vx_goes_astern(bench):
 
 def test_speed_is_clamped_to_wp_speed(bench):
     guided_armed(bench)
-    stream(bench, velocity_target(bench, 0.0, 12.0), 40.0)
+    stream(bench, velocity_target(bench.gcs.codec, 0.0, 12.0), 40.0)
     assert bench.vessel.stepper.state[3] == pytest.approx(5.0, abs=0.1)
 
 
@@ -303,7 +282,7 @@ def test_attitude_target_speed_is_thrust_times_wp_speed(bench):
 def test_unmasked_acceleration_is_refused_with_statustext(bench):
     guided_armed(bench)
     bench.gcs.take("STATUSTEXT")
-    stream(bench, velocity_target(bench, 0.0, 3.0, mask=VEL_ONLY & ~0b111000000), 5.0)
+    stream(bench, velocity_target(bench.gcs.codec, 0.0, 3.0, mask=VEL_ONLY & ~0b111000000), 5.0)
     assert any("acceleration" in t.text for t in bench.gcs.take("STATUSTEXT"))
     assert bench.endpoint.refused["Guided: acceleration targets not supported"] == 20
     assert not bench.endpoint.unknown
@@ -314,13 +293,13 @@ def test_setpoints_outside_guided_are_ignored(bench):
     bench.run(1.5)
     bench.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
     bench.command(mavlink.MAV_CMD_DO_SET_MODE, 1, Mode.HOLD)
-    stream(bench, velocity_target(bench, 0.0, 3.0), 5.0)
+    stream(bench, velocity_target(bench.gcs.codec, 0.0, 3.0), 5.0)
     assert bench.firmware.guided.value == "none"
 
 
 def test_no_setpoint_for_three_seconds_stops_with_statustext(bench):
     guided_armed(bench)
-    stream(bench, velocity_target(bench, 4.0, 0.0), 20.0)
+    stream(bench, velocity_target(bench.gcs.codec, 4.0, 0.0), 20.0)
     bench.gcs.take("STATUSTEXT")
     bench.run(2.5)
     assert bench.firmware.guided.value == "heading"

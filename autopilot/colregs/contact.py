@@ -115,23 +115,13 @@ class Contact:
         track's conservative sigma (largest eigenvalue) of ``P_pp + dt (P_pv + P_vp) + dt^2
         P_vv``, and the own ship's drift off her steered course (``own_sigma_m_s`` times dt:
         wind and current put her COG a degree or two off the course ordered, which over minutes
-        of a slow, shallow closing moves the CPA by tens of metres), for many times at once."""
-        dt = np.atleast_1d(np.asarray(dt_s, dtype=float))
-        p00, p01, p11, c00, c01, c11, v00, v01, v11 = self.spread
-        a = p00 + dt * (c00 + dt * v00)
-        b = p01 + dt * (c01 + dt * v01)
-        d = p11 + dt * (c11 + dt * v11)
-        largest = 0.5 * (a + d) + np.sqrt(0.25 * (a - d) ** 2 + b * b)
-        return np.sqrt(np.maximum(largest, 0.0) + (own_sigma_m_s * dt) ** 2)
-
-    def sigma_at(self, dt_s: float, own_sigma_m_s: float = 0.0) -> float:
-        """``sigma_m`` at one time, without numpy."""
+        of a slow, shallow closing moves the CPA by tens of metres); at one time or many."""
         p00, p01, p11, c00, c01, c11, v00, v01, v11 = self.spread
         a = p00 + dt_s * (c00 + dt_s * v00)
         b = p01 + dt_s * (c01 + dt_s * v01)
         d = p11 + dt_s * (c11 + dt_s * v11)
-        largest = 0.5 * (a + d) + math.sqrt(0.25 * (a - d) ** 2 + b * b)
-        return math.sqrt(max(largest, 0.0) + (own_sigma_m_s * dt_s) ** 2)
+        largest = 0.5 * (a + d) + np.sqrt(0.25 * (a - d) ** 2 + b * b)
+        return np.sqrt(np.maximum(largest, 0.0) + (own_sigma_m_s * dt_s) ** 2)
 
 
 def contact(

@@ -113,7 +113,7 @@ def passing_m(
     tau = min(max(now.tcpa_s, 0.0), horizon_s)
     rn = c.ne[0] - own_ne[0] + (c.velocity[0] - own_v[0]) * tau
     re = c.ne[1] - own_ne[1] + (c.velocity[1] - own_v[1]) * tau
-    return now, math.hypot(rn, re) - sigmas * c.sigma_at(tau, own_sigma_m_s)
+    return now, math.hypot(rn, re) - sigmas * float(c.sigma_m(tau, own_sigma_m_s))
 
 
 def reclear_m(c: Contact, colav: Colav) -> float:
