@@ -25,7 +25,7 @@ mmsi = 999000001
 position_m = [0.0, 0.0]
 heading_deg = 0.0
 speed_m_s = 5.0
-waypoints_m = [[0.0, 0.0], [5000.0, 0.0]]
+waypoints_m = WAYPOINTS
 [[targets]]
 mmsi = 211000001
 position_m = [3000.0, 0.0]
@@ -39,8 +39,10 @@ speed_m_s = 5.0
 """
 
 
-def scenario(judge: str = "") -> Scenario:
-    return parse(SCENARIO + ("\n[judge]\n" + judge if judge else ""))
+def scenario(judge: str = "", waypoints: str = "[[0.0, 0.0], [5000.0, 0.0]]") -> Scenario:
+    """The hand-built scenario; ``waypoints``: the own ship's planned path (TOML)."""
+    text = SCENARIO.replace("WAYPOINTS", waypoints)
+    return parse(text + ("\n[judge]\n" + judge if judge else ""))
 
 
 Schedule = Callable[[float], float]

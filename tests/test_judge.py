@@ -20,8 +20,8 @@ from tests.encounters import (
 from usv_sitl.judge import assess
 
 
-def judged(tmp_path, ships, judge: str = "", seconds: int = 900):
-    verdict = assess(scenario(judge), write(tmp_path, ships, seconds))
+def judged(tmp_path, ships, judge: str = "", seconds: int = 900, **plan):
+    verdict = assess(scenario(judge, **plan), write(tmp_path, ships, seconds))
     (encounter,) = [e for e in verdict.own if e.other_mmsi == TARGET]
     return encounter, verdict
 
@@ -142,8 +142,12 @@ def test_a_zigzag_between_manoeuvres_fails(tmp_path):
     e, _ = judged(tmp_path, [own(zigzag), head_on()])
     bad = failed(e)
     # eased to 10 deg at 60 s, 128.6 m off her line, closing at 9.92 m/s from 2447 m: she
-    # would pass 128.6 + 5 sin 10 x 246.7 = 342.7 m off
-    assert bad == {("8(d)", "held until past and clear"): pytest.approx(342.7 - 500.0, abs=3.0)}
+    # would pass 128.6 + 5 sin 10 x 246.7 = 342.7 m off; and 30 deg taken back and made again
+    # is 20 beyond the 10 allowed
+    assert bad == {
+        ("8(d)", "held until past and clear"): pytest.approx(342.7 - 500.0, abs=3.0),
+        ("8(b)", "not taken back and made again"): pytest.approx(10.0 - 30.0),
+    }
 
 
 # -- textbook manoeuvres ---------------------------------------------------------------------
@@ -348,7 +352,9 @@ def test_arriving_ahead_of_a_slower_ship_is_judged_from_where_she_lies_stopped(t
     risk and is no stand-on vessel's change of speed; lying stopped, she keeps her speed, and
     her head falling off 10 deg (from t = 200 s) is no change of course."""
     arriving = own(steps(0.0, (200, 10.0)), ramp(100.0, 60.0, 5.0, 0.0))
-    e, _ = judged(tmp_path, [arriving, Ship(TARGET, (-600.0, 30.0), steps(0.0), steps(3.0))])
+    slower = Ship(TARGET, (-600.0, 30.0), steps(0.0), steps(3.0))
+    # she comes to rest 500 + 150 m up the path, where it ends
+    e, _ = judged(tmp_path, [arriving, slower], waypoints="[[0.0, 0.0], [650.0, 0.0]]")
     assert e.situation == "being-overtaken", e.verdict()
     assert not any(c.rule == "17(a)(i)" for c in e.violations), show(e)
 

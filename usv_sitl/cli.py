@@ -11,9 +11,10 @@ import time
 from pathlib import Path
 
 from usv_sitl import batch, launcher
+from usv_sitl.judge import standard
 from usv_sitl.processes import ProcessDied
 from usv_wire.process import configure_logging
-from usv_wire.scenario import ScenarioError, load
+from usv_wire.scenario import Judge, ScenarioError, load
 
 log = logging.getLogger("usv-sitl")
 
@@ -35,7 +36,21 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     for name in ("score", "report"):
         p = sub.add_parser(name, help="recompute summary.json and report.png of a run folder")
         p.add_argument("folder", type=Path)
+    p = sub.add_parser("judge", help="the COLREGs judge's standard, each value with its source")
+    p.add_argument("--standard", action="store_true", required=True)
+    p.add_argument("--scenario", type=Path, help="its [judge] values instead of the defaults")
+    p.add_argument("--json", action="store_true", help="as JSON")
     return parser.parse_args(argv)
+
+
+def _standard(args: argparse.Namespace) -> int:
+    judge = load(args.scenario).judge if args.scenario else Judge()
+    if args.json:
+        out = {"version": standard.VERSION, "thresholds": standard.table(judge)}
+        sys.stdout.write(json.dumps(out, indent=2) + "\n")
+    else:
+        sys.stdout.write("\n".join(standard.lines(judge)) + "\n")
+    return 0
 
 
 def summary_lines(folder: Path, summary: dict) -> list[str]:
@@ -50,7 +65,8 @@ def summary_lines(folder: Path, summary: dict) -> list[str]:
         f"COLREGs judge: {c['count']}/{c['total']} encounters compliant, "
         f"{summary['violations']} violations{f' ({by_rule})' if by_rule else ''}, "
         f"{summary['departures']} departures under rule 2(b) "
-        f"(standard: {summary.get('judge_standard', 'defaults')})",
+        f"(standard {summary.get('judge_standard_version', '?')}: "
+        f"{summary.get('judge_standard', 'defaults')})",
     ]
     for e in summary["encounters"]:
         status = "compliant" if e["compliant"] else "NOT COMPLIANT"
@@ -85,6 +101,12 @@ def _print_summary(folder: Path, summary: dict) -> None:
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     configure_logging(args.log_level)
+    if args.command == "judge":
+        try:
+            return _standard(args)
+        except ScenarioError as exc:
+            log.error("%s", exc)
+            return 2
     if args.command in ("score", "report"):
         if not (args.folder / "scenario.toml").exists():
             log.error("%s: not a run folder (no scenario.toml)", args.folder)

@@ -175,7 +175,8 @@ def summary_lines(scenario: Scenario, summary: dict) -> list[str]:
         f"min separation: {summary['min_separation_m']} m",
         f"COLREGs judge: {c['count']} of {c['total']} encounters compliant, "
         f"{summary['violations']} violations, {summary['departures']} departures "
-        f"(standard: {summary.get('judge_standard', 'defaults')})",
+        f"(standard {summary.get('judge_standard_version', '?')}: "
+        f"{summary.get('judge_standard', 'defaults')})",
         f"path: max XTE {summary['path']['max_cross_track_m']} m, "
         f"extra {summary['path']['extra_distance_m']} m",
         f"tracks RMS in waiting periods: {summary['tracking']['track_waiting_rms_m']} m "

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from usv_sitl import judge
+from usv_sitl.judge.standard import VERSION
 from usv_sitl.judge.verdict import Encounter
 from usv_sitl.record import Record
 from usv_wire.scenario import Scenario
@@ -161,6 +162,7 @@ def score(scenario: Scenario, rec: Record) -> dict[str, Any]:
         "violations": verdict.violations,
         "departures": verdict.departures,
         "judge_standard": verdict.standard or "defaults",
+        "judge_standard_version": VERSION,
         "violations_by_rule": verdict.by_rule(),
         "encounters": encounters,
         "other_ships": verdict.as_dict()["other_ships"],

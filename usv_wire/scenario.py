@@ -242,57 +242,21 @@ class Colav(_Table, frozen=True):
 class Judge(_Table, frozen=True):
     """Thresholds of the independent COLREGs judge (``usv_sitl.judge``), apart from ``[colav]``
     on purpose: the examiner's standard must not move when the autopilot is tuned. A run's
-    summary records every value that differs from these defaults.
+    summary records every value that differs from these defaults, and the standard's version.
 
-    Defaults are for the scale of the scenarios here (an 8 m USV at 5 m/s among 80 m coasters
-    at 2-8.5 m/s, AIS in open water), each with where it comes from:
-
-    * one standard for close quarters: risk of collision (rule 7) is a straight-line passing
-      distance (at the CPA, or at the horizon if that comes first) below ``safe_distance_m`` =
-      500 m (about 6 coaster lengths, 0.27 nm; and ``safe_distance_lengths`` = 3 of a larger
-      ship's length), the CPA within ``risk_tcpa_s`` = 12 min (a radar watch's plotting horizon)
-      and the range below ``risk_range_m`` = 12 km; the same distance is the safe passing
-      distance of rules 8(d) and 16 ("keep well clear"): a ship that passes beyond it was never
-      in close quarters, one that passes inside it was;
-    * head-on (rule 14): each sees the other within ``head_on_sector_deg`` = 15 deg of her head
-      (the paper's Table II cone); within ``doubt_deg`` = 7.5 deg more the situation is in doubt
-      and rule 14(c) lets the own ship treat it as head-on, as does rule 13(c) within as much of
-      22.5 deg abaft the beam (the rules' own number) for an overtaking, so conduct is judged
-      the plain way, and the other way only if that finds it lawful;
-    * a ship slower than ``stationary_kn`` = 0.5 kn, or at anchor, moored or aground (and not
-      making more than ``status_speed_kn`` = 1 kn, which would belie the status), is an
-      obstacle passed at the safe distance; one making under 1 kn (or a quarter of the own
-      speed) cannot keep out of the way, so there is no standing on for her; one making under
-      ``slow_kn`` = 2 kn throughout may be kept clear of either as an obstacle or by the steering
-      rules;
-    * early (rule 16): the action that becomes substantial begins before the range falls below
-      ``early_range_m`` = 1000 m (0.54 nm, twice the safe distance) and before the TCPA falls
-      below ``early_tcpa_s`` = 4 min, or within ``reaction_s`` = 60 s of the risk arising when
-      it arises later than that;
-    * substantial (rules 8(b), 16): at least ``substantial_course_deg`` = 30 deg of course, or
-      a speed of at most ``substantial_speed_fraction`` = 0.5 of the speed at first risk where
-      the rule allows a speed action (the figures taught with rule 8(b), e.g. in Cockcroft and
-      Lameijer's *Guide to the Collision Avoidance Rules*);
-    * readily apparent, not a succession of small alterations (rule 8(b)): the alteration
-      reaches its substantial size within ``apparent_within_s`` = 60 s of beginning (twice what a
-      coaster turning at 1 deg/s needs for 30 deg);
-    * "no alteration to port" (rules 14, 17(c); in a crossing, for a ship forward of the beam,
-      as rule 15 is taught) allows ``port_tolerance_deg`` = 5 deg of yaw and steering noise; an
-      alteration eased by more than ``hold_tolerance_deg`` = 10 deg before the other ship is past
-      and clear must still pass her at the safe distance (rule 8(d));
-    * stand-on (rule 17(a)(i)) keeps course within ``keep_course_deg`` = 5 deg and speed within
-      ``keep_speed_fraction`` = 10 %; she may act (17(a)(ii)) once the give-way vessel's early
-      deadline plus ``apparent_within_s`` has passed and, had she held on, the other would pass
-      inside the safe distance; she must act (17(b)) when, had she held on, the passing distance
-      is below ``extremis_dcpa_m`` = 100 m (the 50 m collision distance of ``[scoring]`` and the
-      half lengths) or 1.5 of the other's lengths, within ``extremis_tcpa_s`` = 90 s (a coaster
-      turning 1 deg/s is only 45 deg off her course after 60 s), within
-      ``extremis_reaction_s`` = 10 s;
-    * rule 2(b): a danger is immediate when, on the motion departed from, the other would pass
-      inside the safe distance within ``immediate_tcpa_s`` = 3 min.
+    Each default, with where it comes from, is in ``usv_sitl.judge.standard.SOURCES`` and is
+    printed by ``usv-sitl judge --standard``: risk of collision (rule 7) within ``risk_tcpa_s``
+    and ``risk_range_m``; head-on within ``head_on_sector_deg`` (in doubt within ``doubt_deg``
+    more); obstacles (``stationary_kn``, ``status_speed_kn``, ``slow_kn``); the safe distance
+    (``safe_distance_m``, ``safe_distance_lengths``); early (``early_range_m``,
+    ``early_tcpa_s``, ``reaction_s``); substantial (``substantial_course_deg``,
+    ``substantial_speed_fraction``); readily apparent (``apparent_within_s``); the side rules
+    (``port_tolerance_deg``); held (``hold_tolerance_deg``); the stand-on vessel
+    (``keep_course_deg``, ``keep_speed_fraction``, ``extremis_*``); rule 2(b)
+    (``immediate_tcpa_s``).
     """
 
-    risk_tcpa_s: Positive = 720.0
+    risk_tcpa_s: Positive = 1200.0
     risk_range_m: Positive = 12000.0
     head_on_sector_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=45.0)] = 15.0
     doubt_deg: NonNeg = 7.5

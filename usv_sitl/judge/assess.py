@@ -13,10 +13,13 @@ from usv_sitl.judge import giveway, standon
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.departures import excuse
 from usv_sitl.judge.duties import give_way_first
+from usv_sitl.judge.early import before_any_risk
 from usv_sitl.judge.manoeuvre import analyse
 from usv_sitl.judge.signals import Pair, Track, tracks
-from usv_sitl.judge.situation import Episode, Role, Situation, episodes
-from usv_sitl.judge.verdict import Encounter
+from usv_sitl.judge.situation import Episode, Maker, Role, Situation, episodes
+from usv_sitl.judge.standard import VERSION
+from usv_sitl.judge.steered import Plan
+from usv_sitl.judge.verdict import Departure, Encounter
 from usv_sitl.record import Record
 from usv_wire.scenario import Judge, Scenario
 
@@ -51,7 +54,25 @@ def judge_reading(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter
         heading_at_risk_deg=round(manoeuvre.heading_ref_deg, 1),
         checks=checks,
     )
+    if episode.maker is Maker.OTHER:
+        encounter.departures += _not_hers(ctx, checks)
     return encounter, ctx
+
+
+def _not_hers(ctx: Context, checks: list) -> list[Departure]:
+    """A risk of the other ship's making: the subject's failures to act and the outcome are
+    not hers (her own acts are judged as ever, and so is acting in extremis, 17(b))."""
+    p, e = ctx.pair, ctx.episode
+    a = int(p.other.steered.since[e.start])
+    evidence = (
+        f"the risk was of the other ship's making: her alteration from t={ctx.time(a):.0f} s "
+        "brought the ships inside the safe distance, where they would have passed clear"
+    )
+    return [
+        Departure(c, "not at fault", evidence)
+        for c in checks
+        if not c.passed and c.determined and c.kind != "act" and c.rule != "17(b)"
+    ]
 
 
 def judge_episode(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter, Context]:
@@ -97,6 +118,7 @@ class RunVerdict:
             "compliant_encounters": sum(e.compliant for e in self.own),
             "incomplete_encounters": sum(not e.complete for e in self.own),
             "standard": self.standard,
+            "standard_version": VERSION,
             "encounters": [e.as_dict() for e in self.own],
             "other_ships": [e.as_dict() for e in self.others if e.checks],
         }
@@ -109,9 +131,17 @@ def standard(judge: Judge) -> dict[str, Any]:
     return {k: v for k, v in mine.items() if v != default[k]}
 
 
+def plans(scenario: Scenario) -> dict[int, Plan]:
+    """The own ships' planned paths, which the judge knows as the scenario gives them."""
+    return {
+        o.mmsi: Plan(tuple((float(n), float(e)) for n, e in o.waypoints_m))
+        for o in scenario.own_ships
+    }
+
+
 def assess(scenario: Scenario, rec: Record) -> RunVerdict:
     judge = scenario.judge
-    series = tracks(rec)
+    series = tracks(rec, plans(scenario))
     own: Track = series[rec.own_mmsi]
     pairs = {m: Pair.of(own, t) for m, t in series.items() if m != rec.own_mmsi}
     judged = [x for p in pairs.values() for x in conduct(p, judge)]
@@ -122,6 +152,8 @@ def assess(scenario: Scenario, rec: Record) -> RunVerdict:
             onset = ctx.manoeuvre.substantial_onset(judge.substantial_course_deg, (1.0, -1.0), True)
             acted_s[id(e)] = ctx.time(onset) if onset is not None else None
     give_way_first(judged, acted_s, pairs, judge)
-    own_conduct = sorted((e for e, _ in judged), key=lambda e: (e.first_risk_t_s, e.other_mmsi))
+    own_conduct = [e for e, _ in judged]
+    own_conduct += before_any_risk(own, pairs, own_conduct, judge)
+    own_conduct.sort(key=lambda e: (e.first_risk_t_s, e.other_mmsi))
     excuse(own_conduct, others, pairs, judge)
     return RunVerdict(own_conduct, others, standard(judge))

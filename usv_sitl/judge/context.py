@@ -10,7 +10,8 @@ import numpy as np
 from usv_sitl.judge.geometry import distance_after, velocity
 from usv_sitl.judge.manoeuvre import Manoeuvre
 from usv_sitl.judge.signals import Pair
-from usv_sitl.judge.situation import Episode, risk
+from usv_sitl.judge.situation import Episode, risk, risk_on
+from usv_sitl.judge.steered import Motion, dcpa, held_from
 from usv_sitl.judge.temporal import first, window
 from usv_wire.scenario import Judge
 
@@ -56,6 +57,19 @@ class Context:
         w = self.pair.relative_velocity_with(self.held_velocity)
         return tcpa, distance_after(*self.pair.offset, *w, tau)
 
+    @cached_property
+    def held_on(self) -> Motion:
+        """The subject's motion had she held, from her reference sample on, the motion she then
+        steered (dead-reckoned; on her planned path if she was following it)."""
+        s = self.pair.subject
+        return held_from(s.t_s, s.motion, self.manoeuvre.ref, s.sog_m_s, s.plan)
+
+    @cached_property
+    def risk_held_on(self) -> np.ndarray:
+        """Rule 7 had she held on from her reference sample: where this risk still stands, it
+        was not the other ship's doing nor the geometry that took it away."""
+        return risk_on(self.pair, self.judge, self.held_on, self.pair.other.motion)
+
     @property
     def span(self) -> np.ndarray:
         """The episode's samples, first risk to past and clear."""
@@ -64,11 +78,17 @@ class Context:
     @cached_property
     def due(self) -> tuple[int | None, bool]:
         """When the give-way vessel must have begun to act (rule 16, "early"): the range below
-        ``early_range_m`` or the TCPA below ``early_tcpa_s``, but never sooner than
+        ``early_range_m`` or the TCPA below ``early_tcpa_s``, on the motion that results or had
+        she held on (an action does not move its own deadline), but never sooner than
         ``reaction_s`` after the risk arose. ``(None, True)``: it never came due (the episode
         ended first); ``(None, False)``: the record ends before it could."""
         j, p, e = self.judge, self.pair, self.episode
+        tcpa_held, _ = dcpa(self.held_on, p.other.motion)
+        range_held = np.hypot(
+            p.other.north_m - self.held_on.north_m, p.other.east_m - self.held_on.east_m
+        )
         late = (p.range_m < j.early_range_m) | ((p.tcpa_s > 0.0) & (p.tcpa_s < j.early_tcpa_s))
+        late |= (range_held < j.early_range_m) | ((tcpa_held > 0.0) & (tcpa_held < j.early_tcpa_s))
         due = first(late, e.start, e.end + 1)
         floor_t = self.time(e.start) + j.reaction_s
         if due is None:

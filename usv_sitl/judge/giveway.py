@@ -9,7 +9,7 @@ import numpy as np
 
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.geometry import closest_approach, distance_after, to_body, wrap180
-from usv_sitl.judge.situation import KN, Situation
+from usv_sitl.judge.situation import KN, Situation, would_pass_m
 from usv_sitl.judge.temporal import always, samples, window
 from usv_sitl.judge.verdict import Check
 
@@ -22,9 +22,14 @@ STEADY_S, STEADY_DEG = 5.0, 5.0
 
 
 def action_required(ctx: Context) -> bool:
-    """The risk was still there when action was due."""
+    """The risk was still there when action was due, or would have been had she held on: an
+    own alteration that removes the risk is an action, judged as one; the risk is gone only
+    where the other ship's doing or the geometry took it away."""
     due, _ = ctx.due
-    return due is not None and bool(ctx.risk[due : ctx.episode.end + 1].any())
+    if due is None:
+        return False
+    stop = ctx.episode.end + 1
+    return bool(ctx.risk[due:stop].any() or ctx.risk_held_on[due:stop].any())
 
 
 def _forward_of_beam_at_risk(ctx: Context) -> bool:
@@ -95,8 +100,22 @@ def substantial(ctx: Context, rule: str) -> Check:
     elif fraction <= j.substantial_speed_fraction:
         what += f" (slowed to {fraction:.0%}, but rule {rule} asks for a course alteration)"
     need = f"{'starboard ' if len(_sides(ctx)) == 1 else ''}{j.substantial_course_deg:.0f} deg"
+    if _speed_counts(ctx):
+        need += f" or {j.substantial_speed_fraction:.0%} speed"
     reason = f"{what}: not substantial (needs {need})"
+    # the margin of the larger action, each over its own threshold: a speed action that fell
+    # short is measured in speed
+    course_part = (course + j.substantial_course_deg) / j.substantial_course_deg
+    speed_part = (1.0 - fraction) / (1.0 - j.substantial_speed_fraction)
+    if _speed_counts(ctx) and speed_part > course_part:
+        t = ctx.time(_lowest_speed_at(ctx))
+        return Check(rule, "substantial", False, speed_margin, "%", t, reason, "omission")
     return Check(rule, "substantial", False, course, "deg", ctx.time(at), reason, "omission")
+
+
+def _lowest_speed_at(ctx: Context) -> int:
+    m = ctx.manoeuvre
+    return m.ref + int(np.argmin(m.held_speed_m_s[m.ref : m.end + 1]))
 
 
 def _course_margin(ctx: Context, side: float) -> tuple[float, int]:
@@ -132,6 +151,51 @@ def readily_apparent(ctx: Context, size: Check) -> Check | None:
     )
     margin = j.apparent_within_s - took
     return Check("8(b)", "readily apparent", passed, margin, "s", ctx.time(began), reason, "manner")
+
+
+def reversal(size: np.ndarray) -> tuple[float, int]:
+    """The largest alteration taken back and made again: over troughs ``j``, the smaller of the
+    fall to it from the largest before it and the rise from it to the largest after it; and
+    where that trough is (0 and the first sample if there is none)."""
+    if size.size < 3:
+        return 0.0, 0
+    before = np.maximum.accumulate(size)
+    after = np.maximum.accumulate(size[::-1])[::-1]
+    depth = np.minimum(before - size, after - size)
+    j = int(np.argmax(depth))
+    return float(depth[j]), j
+
+
+def not_taken_back(ctx: Context) -> Check | None:
+    """Rule 8(b): an alteration taken back and made again before the other is past and clear
+    (by more than ``hold_tolerance_deg`` of course or ``SPEED_RETURN_FRACTION`` of the speed)
+    is no alteration the other ship can read: not readily apparent."""
+    j, m, e = ctx.judge, ctx.manoeuvre, ctx.episode
+    if m.start is None:
+        return None
+    stop = e.end + 1
+    side = m.main_side()
+    course_depth, ci = reversal(side * m.alteration_deg[m.start : stop])
+    cut = (1.0 - m.held_speed_m_s[m.start : stop] / max(m.speed_ref_m_s, 0.1)) * 100.0
+    speed_depth, si = reversal(cut)
+    speed_tolerance = SPEED_RETURN_FRACTION * 100.0
+    course_margin = j.hold_tolerance_deg - course_depth
+    speed_margin = speed_tolerance - speed_depth
+    if speed_margin / speed_tolerance < course_margin / max(j.hold_tolerance_deg, 1e-6):
+        margin, unit, at = speed_margin, "%", m.start + si
+        what = f"speed reduction taken back by {speed_depth:.0f} % and made again"
+    else:
+        margin, unit, at = course_margin, "deg", m.start + ci
+        what = f"alteration taken back by {course_depth:.0f} deg and made again"
+    passed = margin >= 0.0
+    reason = (
+        "neither taken back and made again before past and clear"
+        if passed and course_depth <= 0.0 and speed_depth <= 0.0
+        else f"{what}{'' if passed else ' before past and clear'} (t={ctx.time(at):.0f} s)"
+    )
+    return Check(
+        "8(b)", "not taken back and made again", passed, margin, unit, ctx.time(at), reason
+    )
 
 
 def making_way(ctx: Context) -> np.ndarray:
@@ -283,15 +347,42 @@ def safe_distance(ctx: Context, rule: str) -> Check:
     return Check(rule, "safe distance", passed, margin, "m", ctx.time(k), reason, "outcome")
 
 
+def own_making(ctx: Context) -> Check:
+    """Rules 2(a), 8(a): her alteration brought a ship that would have passed clear inside
+    the safe distance; the risk is hers, and she must still pass at the safe distance."""
+    e, p = ctx.episode, ctx.pair
+    k = e.start + int(np.argmin(p.range_m[e.start : e.end + 1]))
+    closest = float(p.range_m[k])
+    a = int(p.subject.steered.since[e.start])
+    would = would_pass_m(p, e.start, ctx.judge, p.subject.held(e.start), p.other.motion)
+    reason = (
+        f"her alteration from t={ctx.time(a):.0f} s brought a ship that would have passed "
+        f"{would:.0f} m off to {closest:.0f} m (safe distance {e.safe_m:.0f} m)"
+    )
+    passed = closest >= e.safe_m
+    return Check(
+        "2(a)",
+        "no close quarters of her own making",
+        passed,
+        closest - e.safe_m,
+        "m",
+        ctx.time(k),
+        reason,
+        "act",
+    )
+
+
 def checks(ctx: Context) -> list[Check]:
     s = ctx.episode.situation
     if s is Situation.OBSTACLE:
         return [safe_distance(ctx, "8(d)")]
+    if s is Situation.OWN_MAKING:
+        return [own_making(ctx)]
     hold_rule = "13(d)" if s is Situation.OVERTAKING else "8(d)"
     size = substantial(ctx, "14" if s is Situation.HEAD_ON else "16")
     out: list[Check | None] = [early(ctx)]
     if ctx.manoeuvre.start is not None or action_required(ctx):
-        out += [size, readily_apparent(ctx, size), held(ctx, hold_rule, size)]
+        out += [size, readily_apparent(ctx, size), not_taken_back(ctx), held(ctx, hold_rule, size)]
     if s is Situation.HEAD_ON:
         out += [no_alteration_to_port(ctx, "14"), port_to_port(ctx)]
     if s is Situation.CROSSING_GIVE_WAY:

@@ -15,7 +15,7 @@ from usv_sitl.judge.temporal import first, last, samples, sustained
 from usv_wire.scenario import Judge
 
 ACTION_DEG = 5.0  # a heading change beyond this is an action (steering and yaw noise are below)
-ACTION_SPEED_FRACTION = 0.2  # a speed loss beyond this, held 10 s, is an action
+ACTION_SPEED_FRACTION = 0.1  # a speed loss beyond this, held 10 s, is an action
 SPEED_HELD_S = 10.0
 SETTLED_S = 20.0  # a course is settled when it has stayed within SETTLED_DEG this long
 SETTLED_DEG = 3.0
@@ -136,11 +136,9 @@ def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> 
     s = pair.subject
     under_way_late = episode.ref > episode.start  # getting under way: nothing to look back to
     look_back = settle and not under_way_late
-    ref = (
-        settled_reference(s.t_s, s.heading_deg, s.sog_m_s, episode.ref)
-        if look_back
-        else episode.ref
-    )
+    # an action begun before the risk arose: from the course she was steering before it
+    since = episode.steered_ref if episode.steered_ref >= 0 else episode.ref
+    ref = settled_reference(s.t_s, s.heading_deg, s.sog_m_s, since) if look_back else episode.ref
     heading_ref = float(s.heading_deg[ref])
     speed_ref = float(s.sog_m_s[ref])
     # unwrapped, so that a turn to starboard past 180 deg stays a turn to starboard

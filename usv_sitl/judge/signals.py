@@ -11,6 +11,7 @@ from functools import cached_property
 import numpy as np
 
 from usv_sitl.judge.geometry import bearing_deg, closest_approach, to_body, velocity, wrap360
+from usv_sitl.judge.steered import Motion, Plan, Steered, held_from, steered
 from usv_sitl.record import Record
 from usv_wire.scenario import Judge
 
@@ -72,9 +73,10 @@ class Track:
     length_m: np.ndarray
     course_made_good_deg: np.ndarray  # see :func:`made_good`: what CPAs are computed from
     speed_made_good_m_s: np.ndarray
+    plan: Plan | None = None  # the own ship's planned path, which the judge knows
 
     @classmethod
-    def from_record(cls, rec: Record, mmsi: int) -> Track:
+    def from_record(cls, rec: Record, mmsi: int, plan: Plan | None = None) -> Track:
         s = rec.truth[mmsi]
         n = len(s["t_s"])
 
@@ -96,12 +98,30 @@ class Track:
             length_m=col("length_m"),
             course_made_good_deg=cmg,
             speed_made_good_m_s=smg,
+            plan=plan,
         )
 
-    @property
+    @cached_property
     def velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """North and east velocity made good."""
         return velocity(self.course_made_good_deg, self.speed_made_good_m_s)
+
+    @property
+    def motion(self) -> Motion:
+        """Where she is and the velocity she makes good, at each sample."""
+        return Motion(self.north_m, self.east_m, *self.velocity)
+
+    @cached_property
+    def steered(self) -> Steered:
+        """The motion she was steering before her action in progress (``judge.steered``)."""
+        made_good = (self.course_made_good_deg, self.speed_made_good_m_s)
+        return steered(self.t_s, self.motion, made_good, self.sog_m_s, self.heading_deg, self.plan)
+
+    def held(self, i: int) -> Motion:
+        """Her motion had she held, from sample ``i``, the one she steered before her action
+        then in progress (her own motion if none)."""
+        k = int(self.steered.since[i])
+        return held_from(self.t_s, self.motion, k if k >= 0 else i, self.sog_m_s, self.plan)
 
     def at(self, index: np.ndarray) -> Track:
         return Track(
@@ -117,6 +137,7 @@ class Track:
             self.length_m[index],
             self.course_made_good_deg[index],
             self.speed_made_good_m_s[index],
+            self.plan,
         )
 
 
@@ -130,9 +151,12 @@ class Pair:
     @classmethod
     def of(cls, subject: Track, other: Track) -> Pair:
         times = np.intersect1d(subject.t_s, other.t_s)
-        si = np.searchsorted(subject.t_s, times)
-        oi = np.searchsorted(other.t_s, times)
-        return cls(subject.at(si), other.at(oi))
+
+        def on_times(track: Track) -> Track:  # the same samples: the same track (and its cache)
+            same = len(track.t_s) == len(times)
+            return track if same else track.at(np.searchsorted(track.t_s, times))
+
+        return cls(on_times(subject), on_times(other))
 
     @property
     def t_s(self) -> np.ndarray:
@@ -232,5 +256,6 @@ class Pair:
         return Pair(self.other, self.subject)
 
 
-def tracks(rec: Record) -> dict[int, Track]:
-    return {mmsi: Track.from_record(rec, mmsi) for mmsi in rec.truth}
+def tracks(rec: Record, plans: dict[int, Plan] | None = None) -> dict[int, Track]:
+    plans = plans or {}
+    return {mmsi: Track.from_record(rec, mmsi, plans.get(mmsi)) for mmsi in rec.truth}

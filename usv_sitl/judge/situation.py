@@ -27,13 +27,14 @@ the plain one; the judge keeps the one under which the subject's conduct was law
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from usv_sitl.judge import signals as sig
 from usv_sitl.judge.geometry import distance_after, wrap180
 from usv_sitl.judge.signals import Pair
+from usv_sitl.judge.steered import Motion, passing
 from usv_sitl.judge.temporal import first, samples, sustained
 from usv_wire.scenario import Judge
 
@@ -80,6 +81,8 @@ class Situation(enum.Enum):
     OVERTAKEN = ("being-overtaken", "17", Role.STAND_ON)
     KEEP_OUT_OF_THE_WAY = ("keep-out-of-the-way", "18", Role.GIVE_WAY)
     OBSTACLE = ("obstacle", "8", Role.KEEP_CLEAR)
+    #: her own alteration brought a ship that would have passed clear inside the safe distance
+    OWN_MAKING = ("own-making", "2(a)", Role.KEEP_CLEAR)
     NO_DUTY = ("no-duty", "18", Role.NONE)
 
     def __init__(self, label: str, rule: str, role: Role) -> None:
@@ -114,6 +117,58 @@ def risk(
     return (
         (tcpa > 0.0) & (passing < pair.safe_distance_m(judge)) & (pair.range_m < judge.risk_range_m)
     )
+
+
+def risk_on(pair: Pair, judge: Judge, subject: Motion, other: Motion) -> np.ndarray:
+    """Rule 7 as :func:`risk`, on the given motions of the subject and the other."""
+    tcpa, passing_m, range_m = passing(subject, other, judge.risk_tcpa_s)
+    return (tcpa > 0.0) & (passing_m < pair.safe_distance_m(judge)) & (range_m < judge.risk_range_m)
+
+
+def risk_as_steered(pair: Pair, judge: Judge) -> np.ndarray:
+    """Risk on the motion either ship, or both, steered before her action in progress
+    (``judge.steered``): what her avoiding action does not make never to have existed."""
+    s, o = pair.subject.steered, pair.other.steered
+    out = np.zeros(len(pair), dtype=bool)
+    if s.acting.any():
+        out |= risk_on(pair, judge, s, pair.other.motion)
+    if o.acting.any():
+        out |= risk_on(pair, judge, pair.subject.motion, o)
+    if s.acting.any() and o.acting.any():
+        out |= risk_on(pair, judge, s, o)
+    return out
+
+
+class Maker(enum.Enum):
+    """Whose alteration made the risk: one that would have passed clear of the other on the
+    motion she steered before it (rules 2(a), 8(a))."""
+
+    NOBODY = "nobody"
+    SUBJECT = "subject"
+    OTHER = "other"
+
+
+def would_pass_m(pair: Pair, i: int, judge: Judge, subject: Motion, other: Motion) -> float:
+    """The closest the two motions come over the risk window from sample ``i``."""
+    stop = pair.index(float(pair.t_s[i]) + judge.risk_tcpa_s) + 1
+    gap = np.hypot(
+        other.north_m[i:stop] - subject.north_m[i:stop],
+        other.east_m[i:stop] - subject.east_m[i:stop],
+    )
+    return float(np.min(gap))
+
+
+def made_by(pair: Pair, i: int, judge: Judge) -> Maker:
+    """Who made the risk there is at ``i``: the ship in an action who, had she held the motion
+    she steered before it (on her planned path, for the own ship following it), would have
+    passed the other (as the other moves) outside the safe distance."""
+    safe = float(pair.safe_distance_m(judge)[i])
+    s, o = pair.subject, pair.other
+    if s.steered.acting[i] and would_pass_m(pair, i, judge, s.held(i), o.motion) >= safe:
+        return Maker.SUBJECT
+    if o.steered.acting[i] and would_pass_m(pair, i, judge, s.motion, o.held(i)) >= safe:
+        return Maker.OTHER
+    return Maker.NOBODY
 
 
 def _stationary(pair: Pair, i: int, judge: Judge) -> bool:
@@ -192,36 +247,34 @@ class Episode:
     other_status: int
     readings: tuple[Situation, ...] = ()
     settled: int = -1  # where her course was settled (see :func:`settled_at`); -1: at start
+    #: the last steady sample before the action she was in when the risk arose (-1: none): an
+    #: action begun before the risk is measured from the course she steered before it
+    steered_ref: int = -1
+    maker: Maker = Maker.NOBODY
+    classified_at: int = -1  # where the situation was read (-1: at ``ref``)
 
     @property
     def ref(self) -> int:
         return self.start if self.settled < 0 else self.settled
 
     def read_as(self, situation: Situation) -> Episode:
-        return Episode(
-            situation,
-            self.start,
-            self.end,
-            self.cpa,
-            self.cleared,
-            self.safe_m,
-            self.other_status,
-            self.readings,
-            self.settled,
-        )
+        return replace(self, situation=situation)
 
 
 def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarray:
-    """Past (the range really opening, and one ship abaft the other's beam; for an overtaking,
-    the overtaker forward of the other's beam, or the two drawn apart beyond twice the safe
-    distance) and clear (beyond the safe distance)."""
+    """Past (the range really opening, and one ship abaft the other's beam) and clear (beyond
+    the safe distance). An overtaking lasts until the overtaker is finally past and clear (rule
+    13(d)): drawn apart beyond twice the safe distance with the range opening, not merely
+    forward of the other's beam, from where she could still cut across her bow."""
     wn, we = pair.relative_velocity
     opening = (pair.tcpa_s < 0.0) & (np.hypot(wn, we) > OPENING_M_S) & (pair.range_m >= safe_m)
-    apart = pair.range_m >= 2.0 * safe_m  # an overtaking that has drawn apart is over
-    if situation is Situation.OVERTAKING:
-        past = forward_of_beam(pair.bearing_of_subject_deg) | apart
-    elif situation is Situation.OVERTAKEN:
-        past = forward_of_beam(pair.bearing_of_other_deg) | apart
+    if situation in (Situation.OVERTAKING, Situation.OVERTAKEN):
+        overtaking = situation is Situation.OVERTAKING
+        fast, slow = (pair.subject, pair.other) if overtaking else (pair.other, pair.subject)
+        where = pair.bearing_of_subject_deg if overtaking else pair.bearing_of_other_deg
+        # drawn apart, and ahead of her, or no longer coming up with her
+        gaining = fast.speed_made_good_m_s > slow.speed_made_good_m_s
+        past = (pair.range_m >= 2.0 * safe_m) & (forward_of_beam(where) | ~gaining)
     elif situation is Situation.OBSTACLE:
         past = ~forward_of_beam(pair.bearing_of_other_deg)
     else:
@@ -276,27 +329,73 @@ def _stopped_at(speed: np.ndarray, start: int, steady: int, soon: int) -> int | 
     return None
 
 
+def _still_overtaking(pair: Pair, before: Episode | None, start: int) -> Situation | None:
+    """Rule 13(d): no later change of bearing makes an overtaking vessel a crossing vessel. A
+    new episode with the ship she overtook (or that overtook her), the overtaker having stayed
+    forward of the other's beam since, is the same overtaking."""
+    if before is None or before.situation not in (Situation.OVERTAKING, Situation.OVERTAKEN):
+        return None
+    ahead = (
+        pair.bearing_of_subject_deg
+        if before.situation is Situation.OVERTAKING
+        else pair.bearing_of_other_deg
+    )
+    stayed = forward_of_beam(ahead[before.end : start + 1]).all()
+    return before.situation if stayed else None
+
+
 def episodes(pair: Pair, judge: Judge) -> list[Episode]:
-    """Every episode of risk between the pair, in order."""
+    """Every episode of risk between the pair, in order: from the first risk on the motion that
+    results or on the motion either ship steered before her action in progress
+    (:func:`risk_as_steered`)."""
     n = len(pair)
-    persistent = sustained(risk(pair, judge), samples(pair.t_s, RISK_PERSIST_S))
+    persist = samples(pair.t_s, RISK_PERSIST_S)
+    actual = sustained(risk(pair, judge), persist)
+    as_steered = sustained(risk_as_steered(pair, judge), persist)
+    latest_action = np.maximum(pair.subject.steered.since, pair.other.steered.since)
     out: list[Episode] = []
     i = 0
     while i < n:
-        start = first(persistent, i)
+        # once an episode is over, the motion steered before an action begun in it is no risk
+        fresh = latest_action >= (out[-1].end if out else 0)
+        start = first(actual | (as_steered & fresh), i)
         if start is None:
             break
+        maker = made_by(pair, start, judge) if actual[start] else Maker.NOBODY
+        since = [int(x.steered.since[start]) for x in (pair.subject, pair.other)]
         settled = settled_at(pair, start)
-        situation = classify(pair, settled, judge)
+        # a ship in an action when the risk arose: the situation is read where both still
+        # steered the motion before it (unless the other's action made the risk)
+        anchors = [x for x in since if x >= 0]
+        at = settled if maker is Maker.OTHER or not anchors or settled != start else min(anchors)
+        situation = classify(pair, at, judge)
+        if maker is Maker.SUBJECT:
+            situation = Situation.OWN_MAKING
+        situation = _still_overtaking(pair, out[-1] if out else None, start) or situation
         safe_m = float(pair.safe_distance_m(judge)[start])
         end = first(past_and_clear(pair, situation, safe_m), start + 1)
         cleared = end is not None
         end = end if end is not None else n - 1
-        options = readings(pair, settled, judge, end)
+        options = readings(pair, at, judge, end) if maker is not Maker.SUBJECT else [situation]
+        if options[0] is not situation:
+            options = [situation, *[o for o in options if o is not situation]]
         cpa = start + int(np.argmin(pair.range_m[start : end + 1]))
         status = int(pair.other.nav_status[start])
         out.append(
-            Episode(situation, start, end, cpa, cleared, safe_m, status, tuple(options), settled)
+            Episode(
+                situation,
+                start,
+                end,
+                cpa,
+                cleared,
+                safe_m,
+                status,
+                tuple(options),
+                settled,
+                steered_ref=since[0],
+                maker=maker,
+                classified_at=at,
+            )
         )
         i = end + 1
     return out

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from usv_sitl.judge.context import Context
+from usv_sitl.judge.early import action_checks
 from usv_sitl.judge.manoeuvre import SPEED_HELD_S, rolling_max
 from usv_sitl.judge.signals import MADE_GOOD_S
 from usv_sitl.judge.situation import Situation
@@ -174,4 +175,7 @@ def checks(ctx: Context, chosen: bool = False, then_m: float | None = None) -> l
     if e.situation is Situation.CROSSING_STAND_ON:
         out.append(no_port_turn_for_port_vessel(ctx))
     out.append(not_made_worse(ctx, chosen, then_m))
+    if 0 <= e.steered_ref < e.start:  # already in an action when the risk arose
+        why = "before the risk arose"
+        out += action_checks(ctx.pair, e.steered_ref, e.start + 1, e.situation, ctx.judge, why)
     return [c for c in out if c is not None]

@@ -1,0 +1,149 @@
+"""The judge sees the whole encounter (issue 14), on hand-built truth: risk on the motion each
+ship steered before her action, an overtaking until she is finally past and clear, an action
+that removes the risk judged as one, an alteration taken back and made again, a risk the own
+ship makes, and an action before any risk. Each fault fails with its rule and a margin worked
+out by hand (the geometry in each docstring); the textbook manoeuvres pass (``test_judge``)."""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.encounters import OWN, TARGET, Ship, own, scenario, steps, write
+from usv_sitl.judge import assess
+from usv_sitl.judge.standard import SOURCES, VERSION, lines
+from usv_wire.scenario import Judge
+
+LONG = "[[0.0, 0.0], [30000.0, 0.0]]"  # a planned path longer than the encounter
+
+
+def verdict_of(tmp_path, ships, seconds: int = 900, judge: str = "", **plan):
+    return assess(scenario(judge, **plan), write(tmp_path, ships, seconds))
+
+
+def the_one(verdict, subject: int = OWN):
+    conduct = verdict.own if subject == OWN else verdict.others
+    (e,) = [x for x in conduct if TARGET in (x.other_mmsi, x.subject_mmsi)]
+    return e
+
+
+def failed(encounter) -> dict[tuple[str, str], float | None]:
+    return {(c.rule, c.name): c.margin for c in encounter.violations}
+
+
+def test_a_port_turn_for_a_ship_dead_ahead_beyond_the_window_is_a_rule_14_matter(tmp_path):
+    """A ship dead ahead on a reciprocal course 12.5 km off at 15 m/s (closing 20 m/s, TCPA
+    625 s = 10.4 min): beyond the 12 km window, so the risk is not yet there; the USV turns 40
+    deg to port at t = 20 s. Had she held on, the risk would have arisen 25 s later: the
+    situation is a head-on, and 40 deg to port is 35 beyond the 5 allowed."""
+    fast = Ship(TARGET, (12500.0, 0.0), steps(180.0), steps(15.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (20, -40.0))), fast])
+    e = the_one(verdict)
+    assert e.situation == "head-on", e.verdict()
+    bad = failed(e)
+    assert bad[("14", "no alteration to port")] == pytest.approx(5.0 - 40.0)
+    assert bad[("14", "substantial")] == pytest.approx(-30.0)  # no starboard alteration at all
+
+
+def test_a_port_turn_that_crosses_ahead_of_a_crossing_ship_fails_rule_15(tmp_path):
+    """A ship from starboard on 270 at 5 m/s, both at (6600, 0) at t = 1320 s (22 min, 9.3 km
+    off: outside the window). 10 deg to port at t = 20 s: she would reach the ship's line at
+    t = 20 + 6500 / (5 cos 10) = 1340 s, 5 sin 10 x 1320 = 1146 m west of the track, the ship
+    then at east 6600 - 5 x 1340 = -100 m: crossing 1046 m ahead of her. Had she held on, risk
+    would have arisen at TCPA 20 min (t = 120 s): it did arise, and she turned to port for a
+    ship forward of her starboard beam (5 beyond the 5 allowed), with no starboard alteration
+    at all (30 short of the 30 needed)."""
+    crosser = Ship(TARGET, (6600.0, 6600.0), steps(270.0), steps(5.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (20, -10.0))), crosser], seconds=1500)
+    e = the_one(verdict)
+    assert e.situation == "crossing-give-way", e.verdict()
+    bad = failed(e)
+    assert bad[("15", "not crossing ahead")] == pytest.approx(-1046.0, abs=15.0)
+    assert bad[("15", "no alteration to port")] == pytest.approx(-5.0)
+    assert bad[("16", "substantial")] == pytest.approx(-30.0)
+
+
+def test_an_overtaker_cutting_across_her_bow_is_still_overtaking(tmp_path):
+    """The USV (5 m/s) comes up from 1500 m astern of a ship on 000 at 2 m/s, alters 30 deg to
+    starboard at t = 20 s (passing her 1053 m abeam), draws ahead, then at t = 866 s turns to
+    270, across her bow, passing 292 m ahead of her (worked by dead reckoning at 1 Hz). Rule
+    13(d): she is the overtaking ship until finally past and clear; 292 m is 208 m inside the
+    safe distance, and the ship overtaken is not to blame."""
+    slow = Ship(TARGET, (1500.0, 0.0), steps(0.0), steps(2.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (20, 30.0), (866, 270.0))), slow], 2000)
+    episodes = [x for x in verdict.own if x.other_mmsi == TARGET]
+    assert {x.situation for x in episodes} == {"overtaking"}, [x.verdict() for x in episodes]
+    bad = {k: v for x in episodes for k, v in failed(x).items()}
+    assert bad[("8(d)", "safe distance")] == pytest.approx(292.2 - 500.0, abs=1.0)
+    theirs = [x for x in verdict.others if x.subject_mmsi == TARGET]
+    assert theirs and all(x.compliant for x in theirs), [x.verdict() for x in theirs]
+
+
+def test_slowing_from_10_to_8_m_s_is_no_substantial_action(tmp_path):
+    """A ship from starboard on 270 at 11.5 m/s, both at (6000, 0) at t = 600 s: the USV at 10
+    m/s slows to 8 at t = 240 s (TCPA 6 min), which takes the passing out to 591 m (worked by
+    dead reckoning at 1 Hz): the risk is gone before action is due, but her own action took it
+    away. It is judged as the give-way action, and 80 % of her speed is 30 points short of half
+    speed (less the 0.5 % the speed of logged positions allows)."""
+    own_ship = own(steps(0.0), steps(10.0, (240, 8.0)))
+    crosser = Ship(TARGET, (6000.0, 11.5 * 600.0), steps(270.0), steps(11.5))
+    e = the_one(verdict_of(tmp_path, [own_ship, crosser], seconds=1400))
+    assert e.situation == "crossing-give-way", e.verdict()
+    bad = failed(e)
+    assert bad[("16", "substantial")] == pytest.approx((0.5 - 0.8) * 100.0 + 0.5, abs=0.2)
+    (early,) = [c for c in e.checks if c.name == "early"]
+    assert early.passed and early.margin is not None  # begun by the deadline it did not move
+
+
+def test_an_alteration_taken_back_and_made_again_is_not_readily_apparent(tmp_path):
+    """A crossing from starboard (both at (6000, 0) at t = 1200 s, 8.5 to 6 km off during the
+    manoeuvre): 40 deg at t = 20 s, back to 5 at 80 s, 45 at 140 s, back to 10 at 200 s. From
+    40 to 5 and up to 45 is 35 deg taken back and made again, 25 beyond the 10 allowed."""
+    course = steps(0.0, (20, 40.0), (80, 5.0), (140, 45.0), (200, 10.0))
+    crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0), steps(5.0))
+    e = the_one(verdict_of(tmp_path, [own(course), crosser], seconds=1500))
+    assert e.situation == "crossing-give-way", e.verdict()
+    assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
+
+
+def test_a_stand_on_ship_turning_into_a_ship_that_would_pass_clear_makes_the_risk(tmp_path):
+    """A ship from port on 090 at 5 m/s crosses the USV's track 1.4 km astern of her (980 m at
+    the closest had both held on). At t = 380 s, 2.7 km off, the USV turns 30 deg to port,
+    towards her: they pass 297 m apart (dead reckoning at 1 Hz). The risk is the USV's making
+    (rules 2(a), 8(a)): 203 m inside the safe distance; the other ship is not to blame."""
+    port_ship = Ship(TARGET, (3000.0, -4400.0), steps(90.0), steps(5.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (380, -30.0))), port_ship], seconds=1500)
+    e = the_one(verdict)
+    assert e.situation == "own-making", e.verdict()
+    assert failed(e)[("2(a)", "no close quarters of her own making")] == pytest.approx(
+        297.0 - 500.0, abs=2.0
+    )
+    theirs = the_one(verdict, TARGET)
+    assert theirs.compliant, theirs.verdict()
+
+
+def test_an_action_before_any_risk_is_reported_with_its_direction_and_size(tmp_path):
+    """A ship dead ahead on a reciprocal course 20 km off, closing at 10 m/s (CPA at t = 2000
+    s, 33 min): the USV turns 40 deg to port at t = 20 s. Had she held on, risk would have
+    arisen only at t = 800 s (12 km), long after her action was read as one: no episode, but
+    the early action is reported, and for a ship fine on the bow on a reciprocal course a port
+    turn is still a rule 14 matter (35 beyond the 5 allowed)."""
+    far = Ship(TARGET, (20000.0, 0.0), steps(180.0), steps(5.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (20, -40.0))), far], 2100, waypoints=LONG)
+    e = the_one(verdict)
+    assert "before any risk" in e.reading and e.situation == "head-on", e.verdict()
+    (report,) = [c for c in e.checks if c.name == "early action"]
+    assert "40 deg to port" in report.reason
+    assert failed(e) == {("14", "no alteration to port (early action)"): pytest.approx(-35.0)}
+
+
+def test_an_early_starboard_turn_for_a_far_ship_is_reported_and_lawful(tmp_path):
+    far = Ship(TARGET, (20000.0, 0.0), steps(180.0), steps(5.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (20, 40.0))), far], 2100, waypoints=LONG)
+    e = the_one(verdict)
+    assert e.compliant and "40 deg to starboard" in e.checks[0].reason, e.verdict()
+
+
+def test_the_standard_names_a_source_for_every_threshold():
+    assert set(SOURCES) == set(Judge.__struct_fields__)
+    text = "\n".join(lines(Judge()))
+    assert VERSION in text and "risk_tcpa_s = 1200" in text and "[fixed]" in text
