@@ -63,19 +63,36 @@ def test_a_port_turn_that_crosses_ahead_of_a_crossing_ship_fails_rule_15(tmp_pat
 
 
 def test_an_overtaker_cutting_across_her_bow_is_still_overtaking(tmp_path):
-    """The USV (5 m/s) comes up from 1500 m astern of a ship on 000 at 2 m/s, alters 30 deg to
-    starboard at t = 20 s (passing her 1053 m abeam), draws ahead, then at t = 866 s turns to
-    270, across her bow, passing 292 m ahead of her (worked by dead reckoning at 1 Hz). Rule
-    13(d): she is the overtaking ship until finally past and clear; 292 m is 208 m inside the
-    safe distance, and the ship overtaken is not to blame."""
+    """The USV (5 m/s) comes up from astern of a ship on 000 at 2 m/s, up her starboard side
+    600 m off (outside the safe distance: no risk yet), and at t = 690 s, 570 m ahead of her and
+    828 m off, turns to 270 across her bow, passing 306 m ahead (dead reckoning at 1 Hz). Rule
+    13(d): she is still the overtaking ship, not finally past and clear; 306 m is 194 m inside
+    the safe distance, and the ship overtaken is not to blame."""
+    slow = Ship(TARGET, (1500.0, -600.0), steps(0.0), steps(2.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (690, 270.0))), slow], 2000)
+    e = the_one(verdict)
+    assert e.situation == "overtaking", e.verdict()
+    assert failed(e)[("8(d)", "safe distance")] == pytest.approx(306.4 - 500.0, abs=1.0)
+    theirs = [x for x in verdict.others if x.subject_mmsi == TARGET]
+    assert theirs and all(x.compliant for x in theirs), [x.verdict() for x in theirs]
+
+
+def test_an_overtaker_finally_past_and_clear_that_turns_back_makes_a_new_risk(tmp_path):
+    """The same ship passed 1053 m abeam after 30 deg to starboard at t = 20 s; 2.2 km off, ahead
+    of her beam and drawing away, the USV is finally past and clear; at t = 866 s she turns to
+    270 across the ship's bow, passing 292 m ahead (dead reckoning at 1 Hz). A new risk, of her
+    own making (rules 2(a), 8(a)): 208 m inside the safe distance; the other is not to blame."""
     slow = Ship(TARGET, (1500.0, 0.0), steps(0.0), steps(2.0))
     verdict = verdict_of(tmp_path, [own(steps(0.0, (20, 30.0), (866, 270.0))), slow], 2000)
     episodes = [x for x in verdict.own if x.other_mmsi == TARGET]
-    assert {x.situation for x in episodes} == {"overtaking"}, [x.verdict() for x in episodes]
-    bad = {k: v for x in episodes for k, v in failed(x).items()}
-    assert bad[("8(d)", "safe distance")] == pytest.approx(292.2 - 500.0, abs=1.0)
+    first, then = episodes
+    assert first.situation == "overtaking" and first.compliant, first.verdict()
+    assert "her own making" in then.reading, then.verdict()
+    assert failed(then)[("2(a)", "no close quarters of her own making")] == pytest.approx(
+        292.2 - 500.0, abs=1.0
+    )
     theirs = [x for x in verdict.others if x.subject_mmsi == TARGET]
-    assert theirs and all(x.compliant for x in theirs), [x.verdict() for x in theirs]
+    assert all(x.compliant for x in theirs), [x.verdict() for x in theirs]
 
 
 def test_slowing_from_10_to_8_m_s_is_no_substantial_action(tmp_path):
@@ -113,7 +130,7 @@ def test_a_stand_on_ship_turning_into_a_ship_that_would_pass_clear_makes_the_ris
     port_ship = Ship(TARGET, (3000.0, -4400.0), steps(90.0), steps(5.0))
     verdict = verdict_of(tmp_path, [own(steps(0.0, (380, -30.0))), port_ship], seconds=1500)
     e = the_one(verdict)
-    assert e.situation == "own-making", e.verdict()
+    assert "her own making" in e.reading, e.verdict()
     assert failed(e)[("2(a)", "no close quarters of her own making")] == pytest.approx(
         297.0 - 500.0, abs=2.0
     )

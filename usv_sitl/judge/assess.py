@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import msgspec
+import numpy as np
 
 from usv_sitl.judge import giveway, standon
 from usv_sitl.judge.context import Context
@@ -34,12 +35,14 @@ def judge_reading(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter
     s = episode.situation
     manoeuvre = analyse(pair, episode, judge, settle=s.role is not Role.STAND_ON)
     ctx = Context(pair, episode, manoeuvre, judge)
+    own_making = episode.maker is Maker.SUBJECT
     if s.role is Role.STAND_ON:
-        checks = standon.checks(ctx)
+        # no standing on into a risk of her own making: passing at the safe distance is hers
+        checks = [giveway.own_making(ctx)] if own_making else standon.checks(ctx)
     elif s.role is Role.NONE:
         checks = []
     else:
-        checks = giveway.checks(ctx)
+        checks = giveway.checks(ctx) + ([giveway.own_making(ctx)] if own_making else [])
     encounter = Encounter(
         subject_mmsi=pair.subject.mmsi,
         other_mmsi=pair.other.mmsi,
@@ -54,7 +57,11 @@ def judge_reading(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter
         heading_at_risk_deg=round(manoeuvre.heading_ref_deg, 1),
         checks=checks,
     )
-    if episode.maker is Maker.OTHER:
+    if own_making:
+        encounter.reading += " [a risk of her own making]"
+    if episode.maker is Maker.OTHER and pair.subject.role != "own":
+        # never blamed on the other ship: a risk the own ship made is the own ship's (its
+        # reverse, a risk a target made, leaves the own ship every duty she has time for)
         encounter.departures += _not_hers(ctx, checks)
     return encounter, ctx
 
@@ -63,7 +70,8 @@ def _not_hers(ctx: Context, checks: list) -> list[Departure]:
     """A risk of the other ship's making: the subject's failures to act and the outcome are
     not hers (her own acts are judged as ever, and so is acting in extremis, 17(b))."""
     p, e = ctx.pair, ctx.episode
-    a = int(p.other.steered.since[e.start])
+    since = p.other.steered.since
+    a = int(np.flatnonzero(since == since[e.start])[0])  # where she left the motion steered
     evidence = (
         f"the risk was of the other ship's making: her alteration from t={ctx.time(a):.0f} s "
         "brought the ships inside the safe distance, where they would have passed clear"

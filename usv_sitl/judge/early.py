@@ -17,7 +17,7 @@ import numpy as np
 
 from usv_sitl.judge.signals import Pair, Track
 from usv_sitl.judge.situation import Role, Situation, classify
-from usv_sitl.judge.steered import held_from
+from usv_sitl.judge.steered import held_from, reference_heading
 from usv_sitl.judge.verdict import Check, Encounter
 from usv_wire.scenario import Judge
 
@@ -29,8 +29,10 @@ def _alterations(pair: Pair, a: int, stop: int) -> tuple[float, float, float]:
     """Over samples ``[a, stop)`` against sample ``a``: the largest alteration to starboard
     and to port (deg, both >= 0) and the lowest speed as a fraction of hers at ``a``."""
     s = pair.subject
+    north, east = float(s.north_m[a]), float(s.east_m[a])
+    ref = reference_heading(s.plan, north, east, s.heading_deg[a], plan_first=True)
     unwrapped = np.degrees(np.unwrap(np.radians(s.heading_deg[a:stop])))
-    change = unwrapped - unwrapped[0]
+    change = unwrapped - (unwrapped[0] + (ref - s.heading_deg[a] + 180.0) % 360.0 - 180.0)
     speed = float(np.min(s.sog_m_s[a:stop])) / max(float(s.sog_m_s[a]), 0.1)
     return max(float(np.max(change)), 0.0), max(float(-np.min(change)), 0.0), speed
 

@@ -33,7 +33,9 @@ def action_required(ctx: Context) -> bool:
 
 
 def _forward_of_beam_at_risk(ctx: Context) -> bool:
-    return float(ctx.pair.bearing_of_other_deg[ctx.episode.start]) < 90.0
+    """Forward of her beam where the situation was read (before any action of hers: a port
+    turn that first swings the ship abaft the beam does not make a port turn lawful)."""
+    return float(ctx.pair.bearing_of_other_deg[ctx.episode.read_at]) < 90.0
 
 
 def _sides(ctx: Context) -> tuple[float, ...]:
@@ -349,11 +351,13 @@ def safe_distance(ctx: Context, rule: str) -> Check:
 
 def own_making(ctx: Context) -> Check:
     """Rules 2(a), 8(a): her alteration brought a ship that would have passed clear inside
-    the safe distance; the risk is hers, and she must still pass at the safe distance."""
+    the safe distance; the risk is hers, and she must still pass at the safe distance (and do
+    whatever else the situation she made asks of her)."""
     e, p = ctx.episode, ctx.pair
     k = e.start + int(np.argmin(p.range_m[e.start : e.end + 1]))
     closest = float(p.range_m[k])
-    a = int(p.subject.steered.since[e.start])
+    since = p.subject.steered.since
+    a = int(np.flatnonzero(since == since[e.start])[0])  # where she left the motion steered
     would = would_pass_m(p, e.start, ctx.judge, p.subject.held(e.start), p.other.motion)
     reason = (
         f"her alteration from t={ctx.time(a):.0f} s brought a ship that would have passed "
@@ -376,8 +380,6 @@ def checks(ctx: Context) -> list[Check]:
     s = ctx.episode.situation
     if s is Situation.OBSTACLE:
         return [safe_distance(ctx, "8(d)")]
-    if s is Situation.OWN_MAKING:
-        return [own_making(ctx)]
     hold_rule = "13(d)" if s is Situation.OVERTAKING else "8(d)"
     size = substantial(ctx, "14" if s is Situation.HEAD_ON else "16")
     out: list[Check | None] = [early(ctx)]

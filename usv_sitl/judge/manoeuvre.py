@@ -11,6 +11,7 @@ import numpy as np
 from usv_sitl.judge.geometry import wrap180
 from usv_sitl.judge.signals import Pair
 from usv_sitl.judge.situation import Episode
+from usv_sitl.judge.steered import reference_heading
 from usv_sitl.judge.temporal import first, last, samples, sustained
 from usv_wire.scenario import Judge
 
@@ -21,6 +22,8 @@ SETTLED_S = 20.0  # a course is settled when it has stayed within SETTLED_DEG th
 SETTLED_DEG = 3.0
 LOOK_BACK_S = 300.0
 MIN_SETTLED_SAMPLES = 5
+REFERENCE_S = 10.0  # the reference heading is her mean heading over this, when steady ...
+REFERENCE_SPAN_DEG = 10.0  # ... within this
 
 
 @dataclass(frozen=True)
@@ -60,11 +63,17 @@ class Manoeuvre:
 
     def onset(self, side: float, degrees: float) -> tuple[int, int] | None:
         """(began, reached): when the alteration that first reached ``degrees`` to ``side``
-        began (its last sample within ``ACTION_DEG`` of the settled course) and reached it."""
+        began and reached it. It began at its last sample within ``degrees - ACTION_DEG`` of
+        where it got to when it reached ``degrees``: for a turn through ``degrees`` its last
+        sample within ``ACTION_DEG`` of the settled course, and for a small alteration held
+        and then made substantial by a swing, the swing (a nudge of the helm long before does
+        not make the substantial action early)."""
         reached = self.reached(side, degrees)
         if reached is None:
             return None
-        began = last(side * self.alteration_deg <= ACTION_DEG, self.ref, reached + 1)
+        a = side * self.alteration_deg
+        below = a <= a[reached] - (degrees - ACTION_DEG)
+        began = last(below, self.ref, reached + 1)
         return (began if began is not None else self.ref), reached
 
     def swing(self, side: float, degrees: float, start: int, stop: int) -> tuple[int, int] | None:
@@ -117,12 +126,14 @@ def _settled(heading: np.ndarray, i: int, n: int) -> bool:
     return bool(np.max(np.abs(window)) <= SETTLED_DEG)
 
 
-def settled_reference(t_s: np.ndarray, heading: np.ndarray, speed: np.ndarray, start: int) -> int:
+def settled_reference(
+    t_s: np.ndarray, heading: np.ndarray, speed: np.ndarray, start: int, floor: int = 0
+) -> int:
     """The last sample at or before ``start`` at which her course was settled, looking back no
     further than ``LOOK_BACK_S`` nor to before she was under way (making 60 % of her speed at
-    ``start``); ``start`` itself if there is none."""
+    ``start``) nor before ``floor``; ``start`` itself if there is none."""
     n = samples(t_s, SETTLED_S)
-    for i in range(start, max(start - samples(t_s, LOOK_BACK_S), -1), -1):
+    for i in range(start, max(start - samples(t_s, LOOK_BACK_S), floor - 1, -1), -1):
         if speed[i] < 0.6 * speed[start]:
             break
         if _settled(heading, i, n):
@@ -138,12 +149,20 @@ def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> 
     look_back = settle and not under_way_late
     # an action begun before the risk arose: from the course she was steering before it
     since = episode.steered_ref if episode.steered_ref >= 0 else episode.ref
-    ref = settled_reference(s.t_s, s.heading_deg, s.sog_m_s, since) if look_back else episode.ref
-    heading_ref = float(s.heading_deg[ref])
-    speed_ref = float(s.sog_m_s[ref])
+    floor = _after_the_last_planned_turn(pair, since)
+    ref = (
+        settled_reference(s.t_s, s.heading_deg, s.sog_m_s, since, floor)
+        if look_back
+        else episode.ref
+    )
     # unwrapped, so that a turn to starboard past 180 deg stays a turn to starboard
     unwrapped = np.degrees(np.unwrap(np.radians(s.heading_deg)))
-    alteration = np.round(unwrapped - unwrapped[ref], 6)  # degrees, free of unwrap's dust
+    reference = _steady_heading(s.t_s, unwrapped, ref, floor)
+    planned = reference_heading(s.plan, float(s.north_m[ref]), float(s.east_m[ref]), reference)
+    reference += (planned - reference + 180.0) % 360.0 - 180.0
+    heading_ref = float(reference % 360.0)
+    speed_ref = float(s.sog_m_s[ref])
+    alteration = np.round(unwrapped - reference, 6)  # degrees, free of unwrap's dust
     course_start = first(np.abs(alteration) > ACTION_DEG, ref, episode.end + 1)
     held_n = samples(s.t_s, SPEED_HELD_S)
     lost = sustained(s.sog_m_s < (1.0 - ACTION_SPEED_FRACTION) * speed_ref, held_n)
@@ -153,6 +172,33 @@ def analyse(pair: Pair, episode: Episode, judge: Judge, settle: bool = True) -> 
     return Manoeuvre(
         ref, episode.end, heading_ref, speed_ref, alteration, course_start, speed_start, held, slow
     )
+
+
+def _after_the_last_planned_turn(pair: Pair, since: int) -> int:
+    """For the own ship, the first sample after she last rounded a corner of her planned path
+    (her course before a planned turn is no course to measure an alteration from); 0 else."""
+    s = pair.subject
+    if s.plan is None:
+        return 0
+    turning = s.plan.at_corner(
+        s.north_m[: since + 1], s.east_m[: since + 1], s.sog_m_s[: since + 1]
+    )
+    hits = np.flatnonzero(turning)
+    return int(hits[-1]) + 1 if hits.size and hits[-1] < since else (since if hits.size else 0)
+
+
+def _steady_heading(t_s: np.ndarray, unwrapped: np.ndarray, ref: int, floor: int) -> float:
+    """Her heading at ``ref``, averaged over the ``REFERENCE_S`` before it where it was steady
+    within ``REFERENCE_SPAN_DEG`` (yaw in a seaway is no course; a single sample of it would
+    use up the tolerances of the checks); at the start of the record, over as much after it
+    as makes up the time."""
+    n = samples(t_s, REFERENCE_S)
+    lo = max(ref - n, floor, 0)
+    hi = ref + 1 + max(n - (ref - lo), 0) if lo == 0 else ref + 1
+    window = unwrapped[lo:hi]
+    if np.max(window) - np.min(window) <= REFERENCE_SPAN_DEG:
+        return float(np.mean(window))
+    return float(unwrapped[ref])
 
 
 def rolling_max(x: np.ndarray, n: int) -> np.ndarray:

@@ -34,7 +34,7 @@ import numpy as np
 from usv_sitl.judge import signals as sig
 from usv_sitl.judge.geometry import distance_after, wrap180
 from usv_sitl.judge.signals import Pair
-from usv_sitl.judge.steered import Motion, passing
+from usv_sitl.judge.steered import Motion, before_the_turn, passing
 from usv_sitl.judge.temporal import first, samples, sustained
 from usv_wire.scenario import Judge
 
@@ -43,6 +43,8 @@ ABAFT_BEAM_DEG = 112.5  # rules 13(b) and 21: 22.5 deg abaft the beam
 RISK_PERSIST_S = 5.0  # risk for this long before it counts (a flicker of geometry is not one)
 CLEAR_PERSIST_S = 5.0
 OPENING_M_S = 0.1  # slower relative motion than this is not "opening"
+GAINING_M_S = 0.1  # an overtaker comes up with the other at least this much faster ...
+COMING_UP_S = 30.0  # ... for this long, on the motions steered
 VERY_SLOW_KN = 1.0  # slower than this (or a quarter of the subject's speed) she cannot give way
 VERY_SLOW_FRACTION = 0.25
 
@@ -81,8 +83,6 @@ class Situation(enum.Enum):
     OVERTAKEN = ("being-overtaken", "17", Role.STAND_ON)
     KEEP_OUT_OF_THE_WAY = ("keep-out-of-the-way", "18", Role.GIVE_WAY)
     OBSTACLE = ("obstacle", "8", Role.KEEP_CLEAR)
-    #: her own alteration brought a ship that would have passed clear inside the safe distance
-    OWN_MAKING = ("own-making", "2(a)", Role.KEEP_CLEAR)
     NO_DUTY = ("no-duty", "18", Role.NONE)
 
     def __init__(self, label: str, rule: str, role: Role) -> None:
@@ -257,6 +257,11 @@ class Episode:
     def ref(self) -> int:
         return self.start if self.settled < 0 else self.settled
 
+    @property
+    def read_at(self) -> int:
+        """Where the situation was read: the ships' bearings there decide its side rules."""
+        return self.ref if self.classified_at < 0 else self.classified_at
+
     def read_as(self, situation: Situation) -> Episode:
         return replace(self, situation=situation)
 
@@ -285,6 +290,7 @@ def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarra
 
 
 GETTING_UNDER_WAY = 0.6  # below this fraction of the speed she soon makes, she is not yet going
+GATHERING_WAY_M_S = 1.5  # ... and then only if she makes under 3 kn: a ship faster is under way
 SETTLE_WITHIN_S = 120.0
 STEADY_S = 3.0
 SLOWING = 0.9  # her speed below this fraction of that STEADY_S before: she is slowing down
@@ -293,8 +299,9 @@ AT_REST_M_S = 0.25  # about half a knot: lying stopped
 
 def settled_at(pair: Pair, start: int) -> int:
     """Where the subject's course is first established, from first risk on: a ship still
-    getting under way when the risk arises (well below the speed she makes within two minutes)
-    has no course yet; her course is the one she steadies on once she is making way (at
+    getting under way when the risk arises (under 3 kn, and well below the speed she makes
+    within two minutes) has no course yet; her course is the one she steadies on once she is
+    making way (at
     ``GETTING_UNDER_WAY`` of that speed, her heading steady for ``STEADY_S``). A ship already
     coming to a stop when the risk arises (her speed falling, from before it, to rest within two
     minutes: arriving) is judged from where she lies stopped. Otherwise the first risk
@@ -305,8 +312,8 @@ def settled_at(pair: Pair, start: int) -> int:
     if stopped is not None:
         return stopped
     later = float(np.max(s.sog_m_s[start : start + soon + 1]))
-    if s.sog_m_s[start] >= GETTING_UNDER_WAY * later:
-        return start
+    if s.sog_m_s[start] >= GETTING_UNDER_WAY * later or s.sog_m_s[start] > GATHERING_WAY_M_S:
+        return start  # under way: a change of speed from here is hers to answer for
     steady = samples(t, STEADY_S)
     for i in range(start, min(start + soon, len(t) - steady)):
         if s.sog_m_s[i] < GETTING_UNDER_WAY * later:
@@ -329,19 +336,40 @@ def _stopped_at(speed: np.ndarray, start: int, steady: int, soon: int) -> int | 
     return None
 
 
-def _still_overtaking(pair: Pair, before: Episode | None, start: int) -> Situation | None:
-    """Rule 13(d): no later change of bearing makes an overtaking vessel a crossing vessel. A
-    new episode with the ship she overtook (or that overtook her), the overtaker having stayed
-    forward of the other's beam since, is the same overtaking."""
-    if before is None or before.situation not in (Situation.OVERTAKING, Situation.OVERTAKEN):
-        return None
-    ahead = (
-        pair.bearing_of_subject_deg
-        if before.situation is Situation.OVERTAKING
-        else pair.bearing_of_other_deg
-    )
-    stayed = forward_of_beam(ahead[before.end : start + 1]).all()
-    return before.situation if stayed else None
+def overtaking(pair: Pair, judge: Judge) -> np.ndarray:
+    """Rule 13 at each sample: +1 the subject is overtaking the other, -1 the other is
+    overtaking her, 0 neither. An overtaking begins where one ship, faster, comes up with the
+    other (closing, within the risk range) from more than 22.5 deg abaft her beam, and lasts
+    until she is finally past and clear (13(d): drawn apart beyond twice the safe distance with
+    the range opening, ahead of her or no longer gaining), whatever the bearing does meanwhile
+    and whether or not there was risk of collision on the way: an overtaker that passes up her
+    side outside the safe distance and then crosses her bow is still the overtaking vessel."""
+    n = len(pair)
+    safe = pair.safe_distance_m(judge)
+    gain = pair.subject.speed_made_good_m_s - pair.other.speed_made_good_m_s
+    s_fast = gain > 0.0
+    # coming up with her on the motions steered, not swung abaft her beam by an alteration
+    steady = ~pair.subject.steered.acting & ~pair.other.steered.acting
+    closing = (pair.tcpa_s > 0.0) & (pair.range_m < judge.risk_range_m) & steady
+    lasting = samples(pair.t_s, COMING_UP_S)
+    comes_up_s = _abaft(pair.bearing_of_subject_deg) & (gain > GAINING_M_S) & closing
+    comes_up_o = _abaft(pair.bearing_of_other_deg) & (gain < -GAINING_M_S) & closing
+    begins_s = sustained(comes_up_s, lasting).tolist()
+    begins_o = sustained(comes_up_o, lasting).tolist()
+    apart = ((pair.range_m >= 2.0 * safe) & (pair.tcpa_s < 0.0)).tolist()
+    ahead_s = forward_of_beam(pair.bearing_of_subject_deg).tolist()
+    ahead_o = forward_of_beam(pair.bearing_of_other_deg).tolist()
+    fast = s_fast.tolist()
+    state = [0] * n
+    now = 0
+    for i in range(n):
+        past = ahead_s[i] or not fast[i] if now == 1 else ahead_o[i] or fast[i]
+        if now and apart[i] and past:
+            now = 0
+        if now == 0:
+            now = 1 if begins_s[i] else -1 if begins_o[i] else 0
+        state[i] = now
+    return np.asarray(state, dtype=int)
 
 
 def episodes(pair: Pair, judge: Judge) -> list[Episode]:
@@ -353,6 +381,7 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
     actual = sustained(risk(pair, judge), persist)
     as_steered = sustained(risk_as_steered(pair, judge), persist)
     latest_action = np.maximum(pair.subject.steered.since, pair.other.steered.since)
+    who_overtakes = overtaking(pair, judge)
     out: list[Episode] = []
     i = 0
     while i < n:
@@ -364,19 +393,21 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
         maker = made_by(pair, start, judge) if actual[start] else Maker.NOBODY
         since = [int(x.steered.since[start]) for x in (pair.subject, pair.other)]
         settled = settled_at(pair, start)
-        # a ship in an action when the risk arose: the situation is read where both still
-        # steered the motion before it (unless the other's action made the risk)
-        anchors = [x for x in since if x >= 0]
-        at = settled if maker is Maker.OTHER or not anchors or settled != start else min(anchors)
+        at = settled
+        if settled == start and maker is not Maker.OTHER:
+            # a ship in an action, or turning, when the risk arose: the situation is read where
+            # both still steered the motion before it (unless the other's action made the risk)
+            turn = before_the_turn(pair.t_s, pair.subject.heading_deg, start)
+            at = min([x for x in since if x >= 0] + [turn])
         situation = classify(pair, at, judge)
-        if maker is Maker.SUBJECT:
-            situation = Situation.OWN_MAKING
-        situation = _still_overtaking(pair, out[-1] if out else None, start) or situation
+        rule_13 = int(who_overtakes[start])
+        if rule_13 and situation not in (Situation.NO_DUTY, Situation.OBSTACLE):
+            situation = Situation.OVERTAKING if rule_13 > 0 else Situation.OVERTAKEN
         safe_m = float(pair.safe_distance_m(judge)[start])
         end = first(past_and_clear(pair, situation, safe_m), start + 1)
         cleared = end is not None
         end = end if end is not None else n - 1
-        options = readings(pair, at, judge, end) if maker is not Maker.SUBJECT else [situation]
+        options = readings(pair, at, judge, end)
         if options[0] is not situation:
             options = [situation, *[o for o in options if o is not situation]]
         cpa = start + int(np.argmin(pair.range_m[start : end + 1]))

@@ -116,7 +116,7 @@ def no_port_turn_for_port_vessel(ctx: Context) -> Check | None:
     was steadied on a course to keep): her side then, not as the own ship's turn swings her
     round."""
     j, m, e = ctx.judge, ctx.manoeuvre, ctx.episode
-    if float(ctx.pair.bearing_of_other_deg[e.ref]) <= 180.0:
+    if float(ctx.pair.bearing_of_other_deg[e.read_at]) <= 180.0:
         return None
     r = always(m.alteration_deg + j.port_tolerance_deg, window(len(ctx.t), e.ref, e.end + 1))
     assert r is not None

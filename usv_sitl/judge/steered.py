@@ -28,10 +28,11 @@ ACTION_DEG = 5.0  # a course made good this far from the steady one: an action
 ACTION_SPEED_FRACTION = 0.1  # a speed this fraction from the steady one (and UNSEEN_M_S)
 UNSEEN_M_S = 0.25  # a change of speed under half a knot is none another ship could see
 MOVING_M_S = 0.5  # slower than this (a knot) her course made good is no course
-HOLD_S = 300.0  # the motion steered before an action is read this long after it began
+HOLD_S = 300.0  # the motion steered before an action is read this long after she left it
 HEAD_STEADY_S = 10.0  # her head steady this long: not yet turning
 REFINE_S = 60.0  # how far before the steady course made good the turn is looked for
 ON_PATH_M = 15.0  # within this of her planned path she follows it (LOS holds it within 9 m)
+PLANNED_TURN_DEG_S = 1.0  # the slowest turn at a waypoint read as her plan (a coaster's rate)
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,48 @@ class Plan:
         d = np.diff(p, axis=0)
         length = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-9)
         return p[:-1], d, length, np.concatenate([[0.0], np.cumsum(length)])
+
+    def corners(self, speed_m_s: np.ndarray) -> list[tuple[float, float, np.ndarray, np.ndarray]]:
+        """Each interior waypoint (north, east) with, at each sample's speed, how near it her
+        turn onto the next leg may begin and how far off the path it may take her, turning at
+        no less than ``PLANNED_TURN_DEG_S``."""
+        p = np.asarray(self.waypoints_ne, dtype=float)
+        out = []
+        radius = np.maximum(speed_m_s, 0.5) / np.radians(PLANNED_TURN_DEG_S)
+        for k in range(1, len(p) - 1):
+            a, b = p[k] - p[k - 1], p[k + 1] - p[k]
+            cos = float(np.dot(a, b) / max(np.hypot(*a) * np.hypot(*b), 1e-9))
+            half = 0.5 * float(np.arccos(np.clip(cos, -1.0, 1.0)))
+            near = radius * np.tan(min(half, np.radians(80.0)))
+            off = radius * (1.0 / np.cos(min(half, np.radians(80.0))) - 1.0)
+            out.append((float(p[k, 0]), float(p[k, 1]), near, off))
+        return out
+
+    def on_path(self, north: np.ndarray, east: np.ndarray, speed_m_s: np.ndarray) -> np.ndarray:
+        """Where she follows it: within ``ON_PATH_M`` of it, or of the arc by which she may
+        round a corner of it."""
+        _, off = self.project(north, east)
+        allowed = np.full(len(north), ON_PATH_M)
+        for wn, we, near, corner_off in self.corners(speed_m_s):
+            at_corner = np.hypot(north - wn, east - we) <= near + ON_PATH_M
+            allowed = np.where(at_corner, np.maximum(allowed, corner_off + ON_PATH_M), allowed)
+        return off <= allowed
+
+    def at_corner(self, north: np.ndarray, east: np.ndarray, speed_m_s: np.ndarray) -> np.ndarray:
+        """Where she may be rounding a corner of it (turning as planned)."""
+        out = np.zeros(len(north), dtype=bool)
+        for wn, we, near, _ in self.corners(speed_m_s):
+            out |= np.hypot(north - wn, east - we) <= near + ON_PATH_M
+        return out
+
+    def course_deg(self, north: np.ndarray, east: np.ndarray) -> np.ndarray:
+        """The course of the leg nearest each point."""
+        s, _ = self.project(north, east)
+        _, d, _, at = self._legs
+        if len(d) == 0:
+            return np.zeros(len(north))
+        leg = np.clip(np.searchsorted(at, s, side="right") - 1, 0, len(d) - 1)
+        return np.degrees(np.arctan2(d[leg, 1], d[leg, 0])) % 360.0
 
     def project(self, north: np.ndarray, east: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(distance along the path, distance off it) of each point, on its nearest leg."""
@@ -145,27 +188,42 @@ def action_anchors(
     steady_l = ((course_ok | path) & speed_ok).tolist()
     path_l = path.tolist()
 
+    speed_ref = 0.0  # the speed steady at the anchor when it was set
+
     def departs(a: int, i: int) -> bool:
-        if abs(v[i] - v[a]) > max(ACTION_SPEED_FRACTION * v[a], UNSEEN_M_S):
+        if abs(v[i] - speed_ref) > max(ACTION_SPEED_FRACTION * speed_ref, UNSEEN_M_S):
             return True
         if path_l[a]:
             return not path_l[i]
         moving = v[a] >= MOVING_M_S and v[i] >= MOVING_M_S
         return moving and abs((c[i] - c[a] + 180.0) % 360.0 - 180.0) > ACTION_DEG
 
+    def close(a: int, i: int) -> bool:
+        return abs(v[i] - speed_ref) <= 0.5 * max(
+            ACTION_SPEED_FRACTION * speed_ref, UNSEEN_M_S
+        ) and (abs((c[i] - c[a] + 180.0) % 360.0 - 180.0) <= 0.5 * ACTION_DEG)
+
     since = [-1] * len(t)
-    anchor = -1
+    anchor, began = -1, 0.0
     for i in range(len(t)):
         a = since[i - 1] if i > 0 else -1
         if a >= 0:
-            if t[i] - t[a] <= HOLD_S and departs(a, i):
+            if t[i] - began <= HOLD_S and departs(a, i):
                 since[i] = a
                 continue
-            anchor = -1  # back on her course, or held long enough to be the one she steers
-        if steady_l[i]:
-            anchor = i
-        elif anchor >= 0 and departs(anchor, i):
-            since[i] = anchor
+            if t[i] - began > HOLD_S:
+                anchor = -1  # held long enough to be the motion she steers: steady on it anew
+        if anchor < 0:
+            if steady_l[i]:
+                anchor, speed_ref = i, v[i]
+        elif departs(anchor, i):
+            since[i], began = anchor, t[i]
+        elif path_l[anchor] and steady_l[i]:
+            anchor = i  # on her path she follows its turns: the plan moves on with her
+        elif t[i] - t[anchor] > HOLD_S and steady_l[i] and close(anchor, i):
+            # the steady motion is moved along only now and then, and only while she keeps it
+            # closely: a slow swing of the helm (or of the throttle) adds up to the action it is
+            anchor, speed_ref = i, v[i]
     return np.asarray(since, dtype=int)
 
 
@@ -187,15 +245,42 @@ def dead_reckoned(
     north[rows] = own.north_m[a] + vn[rows] * dt
     east[rows] = own.east_m[a] + ve[rows] * dt
     if plan is not None and rows.size:
-        s0, off = plan.project(own.north_m[a], own.east_m[a])
-        on = off <= ON_PATH_M
+        s0, _ = plan.project(own.north_m[a], own.east_m[a])
+        on = plan.on_path(own.north_m[a], own.east_m[a], speed[a])
         path = plan.along(s0[on] + speed[a][on] * dt[on], speed[a][on])
         r = rows[on]
         north[r], east[r], vn[r], ve[r] = path.north_m, path.east_m, path.vn_m_s, path.ve_m_s
     return Motion(north, east, vn, ve)
 
 
-def _before_the_turn(t_s: np.ndarray, heading_deg: np.ndarray, a: int) -> int:
+def reference_heading(
+    track_plan: Plan | None, north: float, east: float, heading: float, *, plan_first: bool = False
+) -> float:
+    """The heading an action at this point is measured from: her own, unless she was following
+    her planned path and had already swung more than ``ACTION_DEG`` off its course (a slow
+    swing is measured from the plan she left, not from where it was first seen); with
+    ``plan_first``, the path's course wherever she was following it."""
+    if track_plan is None:
+        return heading
+    n, e = np.array([north]), np.array([east])
+    if not track_plan.on_path(n, e, np.array([1.0]))[0]:
+        return heading
+    course = float(track_plan.course_deg(n, e)[0])
+    off = (heading - course + 180.0) % 360.0 - 180.0
+    return course if plan_first or abs(off) > ACTION_DEG else heading
+
+
+def _left_the_plan(t_s: np.ndarray, heading: np.ndarray, planned: np.ndarray, a: int) -> int:
+    """The last sample at or before ``a`` (within ``REFINE_S``) at which her head was still
+    on her path's course (within half ``ACTION_DEG``): she is seen to leave a path only some way
+    off it, well after her head left its course."""
+    lo = max(a - samples(t_s, REFINE_S), 0)
+    off = np.abs((heading[lo : a + 1] - planned[lo : a + 1] + 180.0) % 360.0 - 180.0)
+    on = np.flatnonzero(off <= 0.5 * ACTION_DEG)
+    return lo + int(on[-1]) if on.size else a
+
+
+def before_the_turn(t_s: np.ndarray, heading_deg: np.ndarray, a: int) -> int:
     """The last sample at or before ``a`` (within ``REFINE_S``) at which her head was still
     steady over ``HEAD_STEADY_S``: a course made good lags the head (it is a mean over the
     last half minute), so the steady sample it gives may already lie inside the turn."""
@@ -221,10 +306,14 @@ def steered(
     and her ``heading_deg`` (where the turn began)."""
     on_path = None
     if plan is not None:
-        on_path = plan.project(own.north_m, own.east_m)[1] <= ON_PATH_M
+        on_path = plan.on_path(own.north_m, own.east_m, speed)
     since = action_anchors(t_s, *made_good, on_path)
+    planned = None if plan is None else plan.course_deg(own.north_m, own.east_m)
     for a in np.unique(since[since >= 0]).tolist():
-        since[since == a] = _before_the_turn(t_s, heading_deg, a)
+        if planned is not None and on_path is not None and on_path[a]:
+            since[since == a] = _left_the_plan(t_s, heading_deg, planned, a)
+        else:
+            since[since == a] = before_the_turn(t_s, heading_deg, a)
     m = dead_reckoned(t_s, own, since, speed, plan)
     return Steered(m.north_m, m.east_m, m.vn_m_s, m.ve_m_s, since)
 
