@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -123,8 +124,11 @@ class TransponderBank:
             self._units[truth.mmsi] = unit
         return unit
 
-    def observe(self, truth: Truth) -> list[str]:
-        """Sentences heard by ``truth.utc_s`` from this vessel's transponder (maybe none)."""
+    def observe(self, truth: Truth, locate: Callable[[Truth], Truth] | None = None) -> list[str]:
+        """Sentences heard by ``truth.utc_s`` from this vessel's transponder (maybe none).
+        ``locate``: for a truth given without its latitude and longitude (NaN), what gives them,
+        asked only when the transponder transmits (a batch run saves the geodetic conversion of
+        the nine steps in ten that send nothing)."""
         if truth.role == "own":
             self._own[truth.mmsi] = truth
         if truth.ais_class == "none":
@@ -147,6 +151,9 @@ class TransponderBank:
         if interval < unit.interval_s:
             unit.next_position_t = min(unit.next_position_t, unit.last_position_t + interval)
         unit.interval_s = interval
+        due = t >= unit.next_position_t or t >= unit.next_static_t
+        if due and locate is not None and math.isnan(truth.lat_deg):
+            truth = locate(truth)
         if t >= unit.next_position_t:
             sentences += self._position(unit, truth, sog_kn, itdma=unit.announce)
             unit.announce = False

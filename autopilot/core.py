@@ -94,7 +94,7 @@ class AutopilotCore:
         return command
 
     def estimates(self) -> dict[int, Estimate]:
-        return {mmsi: track.estimate() for mmsi, track in self.tracker.tracks.items()}
+        return self.tracker.estimates()
 
     def targets(self) -> dict[int, Target]:
         return {

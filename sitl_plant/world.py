@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import msgspec
 import numpy as np
 
 from sitl_plant.disturbance import DisturbanceSpec
@@ -154,12 +155,19 @@ class World:
             n += 1
         return n
 
-    def truth(self) -> list[Truth]:
-        """Ground truth of every vessel now."""
+    def truth(self, *, located: bool = True) -> list[Truth]:
+        """Ground truth of every vessel now; ``located=False``: without latitude and longitude
+        (NaN), which cost a geodetic conversion that most steps of a batch never use (see
+        :meth:`locate`)."""
         out = []
-        for vessel in self.vessels:
-            s = vessel.stepper.state
-            lat, lon = self.frame.to_geodetic(s[0], s[1])
+        states = [vessel.stepper.state for vessel in self.vessels]
+        if located:
+            lats, lons = self.frame.to_geodetic_many(
+                [s[0] for s in states], [s[1] for s in states]
+            )
+        else:
+            lats = lons = [math.nan] * len(states)
+        for vessel, s, lat, lon in zip(self.vessels, states, lats, lons, strict=True):
             p = vessel.stepper.params
             out.append(
                 Truth(
@@ -184,3 +192,12 @@ class World:
                 )
             )
         return out
+
+
+def locate(frame: LocalFrame, truths: list[Truth]) -> list[Truth]:
+    """The same truths with their latitude and longitude (one conversion for them all)."""
+    lats, lons = frame.to_geodetic_many([t.north_m for t in truths], [t.east_m for t in truths])
+    return [
+        msgspec.structs.replace(t, lat_deg=lat, lon_deg=lon)
+        for t, lat, lon in zip(truths, lats, lons, strict=True)
+    ]

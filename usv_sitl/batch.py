@@ -14,11 +14,11 @@ from ais_gateway.transponder import TransponderBank
 from autopilot.core import AutopilotCore, OwnFix, decision_changed, noise_for
 from autopilot.mission import from_scenario
 from sitl_plant.vehicle.firmware import Mode
-from sitl_plant.world import World
+from sitl_plant.world import World, locate
 from usv_sitl.record import RecordWriter
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Scenario
-from usv_wire.schemas import AisPosition, AisStatic, Decision, NmeaSample
+from usv_wire.schemas import AisPosition, AisStatic, Decision, NmeaSample, Truth
 
 PLANNER_PERIOD_S = 0.25  # 4 Hz
 TRACKS_PERIOD_S = 1.0
@@ -29,6 +29,24 @@ class BatchResult:
     arrived: bool = False
     sim_s: float = 0.0
     reports: int = 0
+
+
+class _Locator:
+    """Each vessel's latitude and longitude, converted only when this step needs them (the
+    transponder transmits, the record is due, the autopilot ticks) and once per step."""
+
+    def __init__(self, frame: LocalFrame) -> None:
+        self.frame = frame
+        self.done: dict[int, Truth] = {}
+
+    def step(self) -> None:
+        self.done.clear()
+
+    def __call__(self, truth: Truth) -> Truth:
+        found = self.done.get(truth.mmsi)
+        if found is None:
+            found = self.done[truth.mmsi] = locate(self.frame, [truth])[0]
+        return found
 
 
 def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
@@ -53,6 +71,7 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
     writer = RecordWriter(out, frame, scenario.start_unix_s)
     nmea = open(out / "ais.nmea", "w", encoding="ascii")  # noqa: SIM115 - closed below
     result = BatchResult()
+    locate = _Locator(frame)
     next_tick = 0.0
     next_tracks_record = 0.0
     last_decision: Decision | None = None
@@ -62,12 +81,14 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
         if fw.mode is Mode.MANUAL and fw.boot_complete(t):
             fw.set_mode(Mode.GUIDED, t)
             fw.arm(t)
-        truths = world.truth()
-        for tr in truths:
-            writer.truth(tr)
+        truths = world.truth(located=False)
+        locate.step()
+        if writer.wants_truth(t, truths[0].mmsi):
+            for tr in truths:
+                writer.truth(locate(tr))
         tick_now = t + 1e-9 >= next_tick
         for tr in truths:
-            for sentence in bank.observe(tr):
+            for sentence in bank.observe(tr, locate):
                 for item in decoder.feed(sentence, tr.utc_s):
                     if isinstance(item, NmeaSample):
                         nmea.write(tagged_line(item))
@@ -80,7 +101,7 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
         if not tick_now:
             continue
         next_tick = max(next_tick, t) + PLANNER_PERIOD_S if t + 1e-9 >= next_tick else next_tick
-        me = truths[0]
+        me = locate(truths[0])
         fix = OwnFix(me.utc_s, me.lat_deg, me.lon_deg, me.heading_deg, me.cog_deg, me.sog_m_s)
         command = core.tick(fix)
         decision = core.decision_message(fix.t_s, command)
@@ -89,7 +110,7 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
             last_decision = decision
         if command.finished:
             for tr in truths:
-                writer.truth(tr, last=True)
+                writer.truth(locate(tr), last=True)
             fw.set_mode(Mode.HOLD, t)
             result.arrived = True
             break

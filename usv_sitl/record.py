@@ -61,6 +61,10 @@ class RecordWriter:
         writer.writerow(fields)
         return writer
 
+    def wants_truth(self, t_s: float, mmsi: int) -> bool:
+        """Is a row of this vessel due at ``t_s``?"""
+        return t_s + 1e-6 >= self._next_truth[mmsi]
+
     def truth(self, t: Truth, *, last: bool = False) -> None:
         """A row per vessel every ``TRUTH_PERIOD_S``; ``last``: the run ends at this sample, which
         is written whatever the period (where a vessel arrived, not where it was up to a second

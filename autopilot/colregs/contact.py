@@ -5,7 +5,9 @@ see one)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -116,12 +118,26 @@ class Contact:
         P_vv``, and the own ship's drift off her steered course (``own_sigma_m_s`` times dt:
         wind and current put her COG a degree or two off the course ordered, which over minutes
         of a slow, shallow closing moves the CPA by tens of metres); at one time or many."""
-        p00, p01, p11, c00, c01, c11, v00, v01, v11 = self.spread
-        a = p00 + dt_s * (c00 + dt_s * v00)
-        b = p01 + dt_s * (c01 + dt_s * v01)
-        d = p11 + dt_s * (c11 + dt_s * v11)
-        largest = 0.5 * (a + d) + np.sqrt(0.25 * (a - d) ** 2 + b * b)
-        return np.sqrt(np.maximum(largest, 0.0) + (own_sigma_m_s * dt_s) ** 2)
+        return sigma_of(self.spread, dt_s, own_sigma_m_s)
+
+
+def spread_largest(spread: Sequence[Any] | np.ndarray, dt_s: Any) -> Any:
+    """The largest eigenvalue of ``P_pp + dt (P_pv + P_vp) + dt^2 P_vv`` from a contact's
+    ``spread`` (nine floats, or nine columns of many contacts' at once, as numpy broadcasts)."""
+    p00, p01, p11, c00, c01, c11, v00, v01, v11 = spread
+    a = p00 + dt_s * (c00 + dt_s * v00)
+    b = p01 + dt_s * (c01 + dt_s * v01)
+    d = p11 + dt_s * (c11 + dt_s * v11)
+    return 0.5 * (a + d) + np.sqrt(0.25 * (a - d) ** 2 + b * b)
+
+
+def sigma_from(largest: Any, dt_s: Any, own_sigma_m_s: float = 0.0) -> Any:
+    return np.sqrt(np.maximum(largest, 0.0) + (own_sigma_m_s * dt_s) ** 2)
+
+
+def sigma_of(spread: Sequence[Any] | np.ndarray, dt_s: Any, own_sigma_m_s: float = 0.0) -> Any:
+    """:meth:`Contact.sigma_m` for one contact's ``spread`` or many at once."""
+    return sigma_from(spread_largest(spread, dt_s), dt_s, own_sigma_m_s)
 
 
 def contact(

@@ -200,7 +200,7 @@ class Helm:
             self.c.risk.widen_by_sigma,
             self.c.risk.own_drift_m_s,
         )
-        predictions = {m: predict(space, c) for m, c in contacts.items()}
+        predictions = dict(zip(contacts, predict(space, list(contacts.values())), strict=True))
         return HelmContext(
             own.t_s, own, motion, self.speed, los, space, contacts, predictions, encounters, self.c
         )

@@ -10,12 +10,13 @@ cross the contact's course line (ahead of her, or astern)."""
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
-from autopilot.colregs.contact import Contact
+from autopilot.colregs.contact import Contact, sigma_from, sigma_of, spread_largest
 from autopilot.geometry import wrap_pi
 
 STEP_DEG = 5.0
@@ -106,10 +107,20 @@ class Prediction:
     #                             (negative: astern; -inf: never within the horizon)
 
 
-def predict(space: Space, c: Contact) -> Prediction:
+def predict(space: Space, contacts: Sequence[Contact]) -> list[Prediction]:
+    """What each candidate does about each contact, all contacts at once: the contacts' numbers
+    as columns against the candidates as rows of one array, so that the cost of a tick is that
+    of one contact, however many there are (the same arithmetic, element by element)."""
+    if not contacts:
+        return []
     vn, ve = space.velocity
-    rn, re = c.ne[0] - space.own_ne[0], c.ne[1] - space.own_ne[1]
-    wn, we = c.velocity[0] - vn, c.velocity[1] - ve
+    own_n, own_e = space.own_ne
+    cols = np.array(
+        [(c.ne[0] - own_n, c.ne[1] - own_e, *c.velocity, c.course_rad, *c.spread) for c in contacts]
+    ).T[:, :, None]
+    rn, re, cvn, cve, h = cols[:5]
+    spread = cols[5:]
+    wn, we = cvn - vn, cve - ve
     w2 = wn * wn + we * we
     moving = w2 > 1e-9
     tcpa = np.where(moving, -(rn * wn + re * we) / np.where(moving, w2, 1.0), 0.0)
@@ -119,12 +130,12 @@ def predict(space: Space, c: Contact) -> Prediction:
         return np.hypot(rn + wn * tau, re + we * tau), tau
 
     passing, tau = distance(space.horizon_s)
-    passing = passing - space.sigmas * c.sigma_m(tau, space.own_sigma_m_s)
+    passing = passing - space.sigmas * sigma_of(spread, tau, space.own_sigma_m_s)
     nominal, risk_tau = distance(space.risk_horizon_s)
-    narrowing = space.sigmas * c.sigma_m(risk_tau, space.own_sigma_m_s)
-    widening = space.sigmas * c.sigma_m(risk_tau)  # her track's doubt only
-    # the own ship's place in the contact's frame: p = own - contact, moving at -w
-    h = c.course_rad
+    largest = spread_largest(spread, risk_tau)
+    narrowing = space.sigmas * sigma_from(largest, risk_tau, space.own_sigma_m_s)
+    widening = space.sigmas * sigma_from(largest, risk_tau)  # her track's doubt only
+    # the own ship's place in each contact's frame: p = own - contact, moving at -w
     hn, he = np.cos(h), np.sin(h)
     pn, pe = -rn, -re
     lateral0 = -pn * he + pe * hn  # to her starboard (+)
@@ -134,9 +145,13 @@ def predict(space: Space, c: Contact) -> Prediction:
     crossing = (t_cross > 0.0) & (t_cross <= space.horizon_s)
     along = (pn - wn * t_cross) * hn + (pe - we * t_cross) * he
     ahead = np.where(crossing, along, -np.inf)
-    if c.speed_m_s < 0.25:  # a ship barely moving has no course line to speak of
-        ahead = np.full(len(space), -np.inf)
-    return Prediction(passing, nominal - narrowing, nominal + widening, tcpa, ahead)
+    risk_passing, widened = nominal - narrowing, nominal + widening
+    out = []
+    for i, c in enumerate(contacts):
+        # a ship barely moving has no course line to speak of
+        crosses = ahead[i] if c.speed_m_s >= 0.25 else np.full(len(space), -np.inf)
+        out.append(Prediction(passing[i], risk_passing[i], widened[i], tcpa[i], crosses))
+    return out
 
 
 def passing_side(space: Space, c: Contact) -> np.ndarray:

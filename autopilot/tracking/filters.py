@@ -43,9 +43,49 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from filterpy.kalman import IMMEstimator, KalmanFilter
+import scipy.linalg
+from filterpy.kalman import IMMEstimator
+from filterpy.kalman import KalmanFilter as _FilterpyKalmanFilter
 
 from autopilot.geometry import wrap_pi
+
+LOG_2PI = math.log(2.0 * math.pi)
+
+
+class KalmanFilter(_FilterpyKalmanFilter):
+    """filterpy's Kalman filter, with the likelihood of the last measurement computed as scipy's
+    ``multivariate_normal.logpdf`` computes it (one symmetric eigendecomposition of S; the same
+    arithmetic, so the same numbers) without the argument handling around it, which cost a
+    millisecond per filter per report (a tenth of a batch run). A singular S, which scipy
+    treats apart, goes to filterpy's own computation."""
+
+    @property
+    def log_likelihood(self) -> float:
+        cached: float | None = self._log_likelihood  # type: ignore[has-type]
+        if cached is None:
+            cached = _log_gauss(np.asarray(self.y, dtype=float).ravel(), self.S)
+            self._log_likelihood = cached
+        return cached
+
+
+def _log_gauss(dev: np.ndarray, cov: np.ndarray) -> float:
+    s, u = scipy.linalg.eigh(cov, lower=True, check_finite=True)
+    eps = 1e6 * np.finfo(float).eps * np.max(abs(s))
+    if np.min(s) <= eps:  # (nearly) singular: scipy's pseudo-inverse and support test
+        return float(_FilterpyKalmanFilter.log_likelihood.fget(_Frozen(dev, cov)))
+    whiten = np.multiply(u, np.sqrt(np.array([1 / x for x in s], dtype=float)))
+    maha = np.sum(np.square(np.dot(dev, whiten)), axis=-1)
+    return float(-0.5 * (len(s) * LOG_2PI + np.sum(np.log(s)) + maha))
+
+
+class _Frozen:
+    """Just enough of a filter for filterpy's own likelihood."""
+
+    _log_likelihood = None
+
+    def __init__(self, y: np.ndarray, s: np.ndarray) -> None:
+        self.y, self.S = y, s
+
 
 TURN_RATE_DEG_S = 0.6
 CV_SOJOURN_S = 600.0  # a ship under way alters course about every 10 min
@@ -322,6 +362,86 @@ def _model_matrices(
         ]
     ).reshape(4, 4, 4)
     return f, qs, markov(dt)
+
+
+def _model_matrices_many(
+    dt: np.ndarray, omega: float, q: float, tau: float, sigma: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_model_matrices` for many intervals at once: F and Q ``(n, 4, 4, 4)`` and the
+    Markov matrices ``(n, 4, 4)`` (the same formulas, element by element)."""
+    n = len(dt)
+    d2, d3 = dt * dt, dt * dt * dt
+    cv_pp, cv_pv, vv = q * d3 / 3.0, q * d2 / 2.0, q * dt
+    s, c = np.sin(omega * dt), np.cos(omega * dt)
+    a, b = s / omega, (1.0 - c) / omega
+    small = np.abs(omega * dt) < 1e-4
+    pp = np.where(small, cv_pp, q * 2.0 * (dt - a) / omega**2)
+    pv = np.where(small, cv_pv, q * b / omega)
+    rot = np.where(small, q * omega * d3 / 6.0, q * (dt - a) / omega)
+    beta = np.exp(-dt / tau)
+    carry = tau * (1.0 - beta)
+    s2 = sigma * sigma
+    d_vv = s2 * (1.0 - beta * beta)
+    d_pv = s2 * tau * (1.0 - beta) ** 2
+    d_pp = np.where(
+        dt < 1e-3 * tau,
+        2.0 * s2 * d3 / tau * (1.0 / 3.0 - dt / (4.0 * tau)),
+        2.0 * s2 * tau * (dt - 2.0 * carry + 0.5 * tau * (1.0 - beta * beta)),
+    )
+    z, one = np.zeros(n), np.ones(n)
+    f = np.stack(
+        [
+            *(one, dt, z, z, z, one, z, z, z, z, one, dt, z, z, z, one),
+            *(one, a, z, -b, z, c, z, -s, z, b, one, a, z, s, z, c),
+            *(one, a, z, b, z, c, z, s, z, -b, one, a, z, -s, z, c),
+            *(one, carry, z, z, z, beta, z, z, z, z, one, carry, z, z, z, beta),
+        ],
+        axis=1,
+    ).reshape(n, 4, 4, 4)
+    qs = np.stack(
+        [
+            *(cv_pp, cv_pv, z, z, cv_pv, vv, z, z, z, z, cv_pp, cv_pv, z, z, cv_pv, vv),
+            *(pp, pv, z, rot, pv, vv, -rot, z, z, -rot, pp, pv, rot, z, pv, vv),
+            *(pp, pv, z, -rot, pv, vv, rot, z, z, rot, pp, pv, -rot, z, pv, vv),
+            *(d_pp, d_pv, z, z, d_pv, d_vv, z, z, z, z, d_pp, d_pv, z, z, d_pv, d_vv),
+        ],
+        axis=1,
+    ).reshape(n, 4, 4, 4)
+    w, v, v_inv = _generator_eig()
+    m = (v[None, :, :] * np.exp(w[None, None, :] * dt[:, None, None])) @ v_inv
+    return f, qs, np.maximum(m, 0.0, out=m)
+
+
+def predicted_many(filters: list[ManoeuvringIMM], dt: np.ndarray) -> list[Estimate]:
+    """:meth:`ManoeuvringIMM.predicted` of many tracks at once, each ``dt`` after its last
+    report: the arithmetic of ``predicted_state`` over a leading axis of tracks, so that a
+    tick of the planner over a thousand tracks is a few array operations, not a thousand."""
+    if not filters:
+        return []
+    n = len(filters)
+    stacked = [f._stacked() for f in filters]
+    mu = np.array([x[0] for x in stacked])
+    mean = np.array([x[1] for x in stacked])
+    dxs = np.array([x[2] for x in stacked])
+    second = np.array([x[3] for x in stacked])
+    noise = filters[0].noise
+    omega = filters[0].omegas[1]
+    f, q, m = _model_matrices_many(
+        np.maximum(dt, 0.0), omega, noise.accel_m_s2**2, noise.drift_tau_s, noise.drift_m_s
+    )
+    cbar = (mu[:, :, None] * m).sum(axis=1)  # predicted mode probabilities (n, 4)
+    w = (m * mu[:, :, None]).transpose(0, 2, 1) / cbar[:, :, None]  # w[t, j, i]
+    dx0 = w @ dxs
+    x0 = dx0 + mean[:, None, :]
+    p0 = (w @ second).reshape(n, 4, 4, 4) - dx0[:, :, :, None] * dx0[:, :, None, :]
+    xp = (f @ x0[:, :, :, None])[:, :, :, 0]
+    pp = f @ p0 @ f.transpose(0, 1, 3, 2) + q
+    x = (cbar[:, :, None] * xp).sum(axis=1)
+    e = xp - x[:, None, :]
+    p = (cbar[:, :, None, None] * pp).sum(axis=1) + ((e * cbar[:, :, None]).transpose(0, 2, 1) @ e)
+    return [
+        filt.estimate() if dt[k] <= 0.0 else _estimate(x[k], p[k]) for k, filt in enumerate(filters)
+    ]
 
 
 def mode_generator() -> np.ndarray:

@@ -29,7 +29,17 @@ import math
 from collections import Counter
 from dataclasses import dataclass, field
 
-from autopilot.tracking.filters import Estimate, Measurement, Noise, TrackFilter, make_filter
+import numpy as np
+
+from autopilot.tracking.filters import (
+    Estimate,
+    ManoeuvringIMM,
+    Measurement,
+    Noise,
+    TrackFilter,
+    make_filter,
+    predicted_many,
+)
 
 log = logging.getLogger(__name__)
 
@@ -155,6 +165,22 @@ class Tracker:
             self.counters["reinitiated"] += 1
             return "reinitiated"
         return "gated"
+
+    def estimates(self) -> dict[int, Estimate]:
+        """Every track's estimate at its time, the IMM tracks not yet predicted to it all at once
+        (``filters.predicted_many``)."""
+        stale = [
+            tr
+            for tr in self.tracks.values()
+            if (tr._estimate is None or tr._estimate[0] != tr.t_s)
+            and isinstance(tr.filter, ManoeuvringIMM)
+        ]
+        if stale:
+            dts = np.array([tr.t_s - tr.last_report_s for tr in stale])
+            fresh = predicted_many([tr.filter for tr in stale], dts)  # type: ignore[misc]
+            for tr, est in zip(stale, fresh, strict=True):
+                tr._estimate = (tr.t_s, est)
+        return {mmsi: tr.estimate() for mmsi, tr in self.tracks.items()}
 
     def predict_all(self, t_s: float) -> None:
         """Move every track to ``t_s``; each estimate is computed when first asked for."""
