@@ -162,9 +162,7 @@ class World:
         out = []
         states = [vessel.stepper.state for vessel in self.vessels]
         if located:
-            lats, lons = self.frame.to_geodetic_many(
-                [s[0] for s in states], [s[1] for s in states]
-            )
+            lats, lons = self.frame.to_geodetic_many([s[0] for s in states], [s[1] for s in states])
         else:
             lats = lons = [math.nan] * len(states)
         for vessel, s, lat, lon in zip(self.vessels, states, lats, lons, strict=True):
