@@ -480,3 +480,42 @@ def test_a_first_report_at_drift_speed_starts_as_drifting_one_under_way_as_movin
     assert drifting.mode_probabilities[3] > 0.9
     assert moving.mode_probabilities[3] < 1e-6
     np.testing.assert_allclose(drifting.mode_probabilities.sum(), 1.0)
+
+
+def test_many_tracks_are_predicted_as_each_alone():
+    """The batched prediction of a planner tick (``predicted_many``, arrays over tracks) is the
+    per-track one (``ManoeuvringIMM.predicted``), for few tracks and for many, and the batched
+    model matrices are those of ``_model_matrices`` exactly."""
+    from autopilot.tracking.filters import (
+        FEW_TRACKS,
+        ManoeuvringIMM,
+        _model_matrices,
+        _model_matrices_many,
+        predicted_many,
+    )
+
+    noise = Noise()
+    dts = np.array([0.0, 1e-5, 0.3, 2.5, 10.0, 200.0, 1000.0])
+    args = (math.radians(0.6), noise.accel_m_s2**2, noise.drift_tau_s, noise.drift_m_s)
+    many = _model_matrices_many(dts, *args)
+    for k, dt in enumerate(dts):
+        for a, b in zip(_model_matrices(float(dt), *args), many, strict=True):
+            np.testing.assert_array_equal(a, b[k])
+    rng = np.random.default_rng(3)
+    filters = []
+    for _ in range(FEW_TRACKS + 4):
+        first = Measurement(0.0, rng.normal(0, 1000), rng.normal(0, 1000), 5.0, 1.0, None)
+        f = ManoeuvringIMM(first, noise)
+        for j in range(1, 6):
+            f.predict(10.0)
+            f.update(Measurement(10.0 * j, first.north_m + 50 * j, first.east_m, 5.1, 1.1, None))
+        filters.append(f)
+    for count in (3, len(filters)):  # built track by track, and as arrays
+        dt = rng.uniform(0.0, 200.0, count)
+        dt[0] = 0.0
+        chosen = filters[:count]
+        for f, step, est in zip(chosen, dt, predicted_many(chosen, dt), strict=True):
+            one = f.predicted(float(step))
+            assert (est.north_m, est.ve_m_s) == pytest.approx((one.north_m, one.ve_m_s), abs=1e-9)
+            np.testing.assert_allclose(est.position_cov, one.position_cov, rtol=1e-9, atol=1e-9)
+            np.testing.assert_allclose(est.pos_vel_cov, one.pos_vel_cov, rtol=1e-9, atol=1e-9)

@@ -31,6 +31,7 @@ from autopilot.helm.behaviours.safe_passing import SafePassing
 from autopilot.helm.behaviours.stand_on import StandOn
 from autopilot.helm.command import Command
 from autopilot.helm.opinion import (
+    ALL_RULES,
     CONFLICTING_DUTIES,
     LAST_RESORT,
     LEVEL_NAMES,
@@ -105,10 +106,11 @@ class Helm:
         sp, r = self.c.safe_passing, self.c.risk
         out = {}
         for mmsi, t in targets.items():
-            c = contact(own, motion, t, sp.distance_m, sp.ship_lengths, sp.default_length_m)
             keep = 1.25 * r.detection_range_m if mmsi in self.book.active else r.detection_range_m
-            if c.range_m <= keep:
-                out[mmsi] = c
+            est = t.estimate
+            if math.hypot(est.north_m - own.north_m, est.east_m - own.east_m) > keep:
+                continue  # out of range: no contact to work out
+            out[mmsi] = contact(own, motion, t, sp.distance_m, sp.ship_lengths, sp.default_length_m)
         return out
 
     # -- the tick -----------------------------------------------------------------------------
@@ -142,6 +144,8 @@ class Helm:
         contacts = self.contacts(own, motion, targets)
         planned_v = (self.speed * math.cos(los.course_rad), self.speed * math.sin(los.course_rad))
         encounters = self.book.update(own.t_s, own.ne, motion, planned_v, contacts)
+        if not contacts and not encounters:
+            return self.along_the_path(los)
         ctx = self.context(own, motion, los, contacts, encounters)
         opinions = [o for b in self.behaviours for o in b.opinions(ctx)]
         level, allowed = self.admissible(ctx, opinions)
@@ -165,6 +169,26 @@ class Helm:
                 e.pass_side = float(passing_side(ctx.space, c)[choice])
         self._previous = (course, speed)
         return self.command(ctx, choice, level, opinions)
+
+    def along_the_path(self, los: LosOutput) -> Command:
+        """With no ship in range, what the behaviours would choose, without asking them: only
+        the path's cost is left, and the path's course at its speed is its unique least (any
+        other course is further off it by more than it saves in turning: the weights are 1 and
+        0.15 per 180 deg)."""
+        limit = los.speed_limit_m_s
+        course = float(np.asarray(los.course_rad) % (2 * np.pi))
+        speed = self.speed if limit is None else min(self.speed, limit)
+        self._previous = (course, speed)
+        back, self._manoeuvred = self._manoeuvred, False
+        return Command(
+            course,
+            speed,
+            "resume" if back else "los",
+            LEVEL_NAMES[ALL_RULES]
+            + ("past and clear: back to the path" if back else "no collision risk"),
+            cross_track_m=los.cross_track_m,
+            units=("path", "safe passing"),
+        )
 
     def context(
         self,

@@ -412,6 +412,19 @@ def _model_matrices_many(
     return f, qs, np.maximum(m, 0.0, out=m)
 
 
+FEW_TRACKS = 16  # up to this many, the matrices are built track by track (cheaper than arrays)
+
+
+def _models(imm: ManoeuvringIMM, dt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """F, Q and the Markov matrices of the IMM's models over each ``dt``: for a few tracks one
+    by one from scalars, for many as arrays (the same formulas; a test holds them equal)."""
+    if len(dt) > FEW_TRACKS:
+        n = imm.noise
+        return _model_matrices_many(dt, imm.omegas[1], n.accel_m_s2**2, n.drift_tau_s, n.drift_m_s)
+    mats = [imm.matrices(float(x)) for x in dt]
+    return tuple(np.array([m[k] for m in mats]) for k in range(3))  # type: ignore[return-value]
+
+
 def predicted_many(filters: list[ManoeuvringIMM], dt: np.ndarray) -> list[Estimate]:
     """:meth:`ManoeuvringIMM.predicted` of many tracks at once, each ``dt`` after its last
     report: the arithmetic of ``predicted_state`` over a leading axis of tracks, so that a
@@ -424,11 +437,7 @@ def predicted_many(filters: list[ManoeuvringIMM], dt: np.ndarray) -> list[Estima
     mean = np.array([x[1] for x in stacked])
     dxs = np.array([x[2] for x in stacked])
     second = np.array([x[3] for x in stacked])
-    noise = filters[0].noise
-    omega = filters[0].omegas[1]
-    f, q, m = _model_matrices_many(
-        np.maximum(dt, 0.0), omega, noise.accel_m_s2**2, noise.drift_tau_s, noise.drift_m_s
-    )
+    f, q, m = _models(filters[0], np.maximum(dt, 0.0))
     cbar = (mu[:, :, None] * m).sum(axis=1)  # predicted mode probabilities (n, 4)
     w = (m * mu[:, :, None]).transpose(0, 2, 1) / cbar[:, :, None]  # w[t, j, i]
     dx0 = w @ dxs
