@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from usv_sitl import batch, scoring
+from usv_sitl.judge.standard import VERSION as STANDARD
 from usv_sitl.record import read
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import load
@@ -147,8 +148,9 @@ def main() -> None:
     day = time.strftime("%Y-%m-%d")
     block = [
         f"{len(files)} scenarios x {len(MODES)} modes, `.venv/bin/python -m benchmarks scenarios` "
-        f"({day}, {time.perf_counter() - wall0:.0f} s on {os.cpu_count()} cores); every "
-        "violation and departure with its reason: `benchmarks/results/scenarios.md`.",
+        f"({day}, {time.perf_counter() - wall0:.0f} s on {os.cpu_count()} cores), judge "
+        f"standard {STANDARD}; every violation and departure with its reason: "
+        "`benchmarks/results/scenarios.md`.",
         "",
         *totals(outcomes, names),
         "",
@@ -157,7 +159,7 @@ def main() -> None:
     print("\n".join(block))
     write_readme(block)
     DETAILS.parent.mkdir(exist_ok=True)
-    details = [f"# Judge's findings per run ({day})", ""]
+    details = [f"# Judge's findings per run ({day}, standard {STANDARD})", ""]
     for n in names:
         for mode in MODES:
             o = outcomes[n, mode]
