@@ -27,7 +27,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     source = parser.add_mutually_exclusive_group()
     source.add_argument("--mission", type=Path, metavar="FILE", help="a QGC WPL 110 file")
     source.add_argument("--scenario", type=Path, metavar="FILE", help="a scenario's own ship path")
-    parser.add_argument("--mode", choices=["paper", "colregs"], help="default: the scenario's")
+    parser.add_argument(
+        "--mode", choices=["paper", "colregs", "none"], help="default: the scenario's"
+    )
     parser.add_argument("--arm-timeout", type=float, default=60.0, metavar="S")
     parser.add_argument("--log-level", default="INFO")
     add_zenoh_arguments(parser)

@@ -1,6 +1,7 @@
-"""The planner interface the core drives, and its two implementations: the COLREGs helm
-(``mode = "colregs"``, :class:`autopilot.helm.helm.Helm`) and the paper's Algorithm 1 with Table
-III (``mode = "paper"``, :class:`autopilot.paper.PaperPlanner`)."""
+"""The planner interface the core drives, and its implementations: the COLREGs helm (``mode =
+"colregs"``, :class:`autopilot.helm.helm.Helm`), the paper's Algorithm 1 with Table III (``mode =
+"paper"``, :class:`autopilot.paper.PaperPlanner`) and path following alone (``mode = "none"``,
+:class:`autopilot.plain.PathOnly`, the baseline)."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from autopilot.colregs.contact import OwnState, Target
 from autopilot.helm.command import Command
 from autopilot.helm.helm import Helm
 from autopilot.paper import PaperPlanner
+from autopilot.plain import PathOnly
 from usv_wire.scenario import Colav
 
 
@@ -26,11 +28,14 @@ def make_planner(
     mode: str | None = None,
 ) -> Planner:
     mode = mode or colav.mode
-    if mode == "paper":
-        return PaperPlanner(colav, path_ne, planned_speed_m_s)
-    if mode == "colregs":
-        return Helm(colav, path_ne, planned_speed_m_s)
-    raise ValueError(f"unknown planner mode {mode!r} (colregs or paper)")
+    kinds: dict[str, type[Helm] | type[PaperPlanner] | type[PathOnly]] = {
+        "colregs": Helm,
+        "paper": PaperPlanner,
+        "none": PathOnly,
+    }
+    if mode not in kinds:
+        raise ValueError(f"unknown planner mode {mode!r} ({', '.join(kinds)})")
+    return kinds[mode](colav, path_ne, planned_speed_m_s)
 
 
 __all__ = ["Command", "OwnState", "Planner", "Target", "make_planner"]

@@ -7,10 +7,11 @@ import argparse
 import json
 import logging
 import sys
-import time
 from pathlib import Path
 
-from usv_sitl import batch, launcher
+from usv_sitl import launcher
+from usv_sitl.campaign import command
+from usv_sitl.falsify import command as falsify
 from usv_sitl.judge import standard
 from usv_sitl.processes import ProcessDied
 from usv_wire.process import configure_logging
@@ -23,16 +24,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog="usv-sitl", description=__doc__)
     parser.add_argument("--log-level", default="INFO")
     sub = parser.add_subparsers(dest="command", required=True)
-    for name, what in (
-        ("run", "three real processes on loopback"),
-        ("batch", "the same cores in one process, no sockets"),
-    ):
-        p = sub.add_parser(name, help=what)
-        p.add_argument("scenario", type=Path)
-        p.add_argument("--out", type=Path, help="run folder (default runs/<name>-<mode>)")
-        p.add_argument("--mode", choices=["paper", "colregs"])
-        if name == "run":
-            p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
+    p = sub.add_parser("run", help="three real processes on loopback")
+    p.add_argument("scenario", type=Path)
+    p.add_argument("--out", type=Path, help="run folder (default runs/<name>-<mode>)")
+    p.add_argument("--mode", choices=command.MODES)
+    p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
+    command.add_parsers(sub)
+    falsify.add_parser(sub)
     for name in ("score", "report"):
         p = sub.add_parser(name, help="recompute summary.json and report.png of a run folder")
         p.add_argument("folder", type=Path)
@@ -114,6 +112,12 @@ def main(argv: list[str] | None = None) -> int:
         summary = launcher.score_folder(args.folder)
         _print_summary(args.folder, summary)
         return 0
+    if args.command == "sample":
+        return command.sample_command(args)
+    if args.command == "batch":
+        return command.batch_command(args)
+    if args.command == "falsify":
+        return falsify.falsify_command(args)
     try:
         scenario = load(args.scenario)
     except ScenarioError as exc:
@@ -121,17 +125,6 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     mode = args.mode or scenario.colav.mode
     out = args.out or Path("runs") / f"{scenario.name}-{mode}-{args.command}"
-    if args.command == "batch":
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "scenario.toml").write_text(args.scenario.read_text())
-        wall0 = time.perf_counter()
-        result = batch.run(scenario, out, mode)
-        wall = time.perf_counter() - wall0
-        log.info(
-            "batch: %.0f s of sim time in %.1f s (%.0fx)", result.sim_s, wall, result.sim_s / wall
-        )
-        _print_summary(out, launcher.score_folder(out))
-        return 0
     if not args.speedup > 0:
         log.error("--speedup: must be positive")
         return 2

@@ -246,8 +246,9 @@ def _status(recorder: _Recorder, wall_s: float) -> None:
     log.info("t=%6.0f s  %5.1fx  %s: %s%s", recorder.sim_s, ratio, d.mode, d.behaviour, target)
 
 
-def score_folder(folder: Path) -> dict:
-    """Recompute ``summary.json`` and ``report.png`` from a run folder."""
+def score_folder(folder: Path, *, picture: bool = True) -> dict:
+    """Recompute ``summary.json`` and (unless ``picture`` is False) ``report.png`` from a run
+    folder."""
     from usv_wire.scenario import load
 
     scenario = load(folder / "scenario.toml")
@@ -255,7 +256,8 @@ def score_folder(folder: Path) -> dict:
     rec = record.read(folder, frame, scenario.start_unix_s)
     summary = scoring.score(scenario, rec)
     (folder / "summary.json").write_text(json.dumps(summary, indent=2))
-    report.draw(scenario, rec, summary, folder / "report.png")
+    if picture:
+        report.draw(scenario, rec, summary, folder / "report.png")
     return summary
 
 

@@ -210,7 +210,7 @@ class Colav(_Table, frozen=True):
     """The autopilot's configuration: behaviour mode, tracking filter, path following, and one
     table per COLREGs behaviour (``autopilot.helm``)."""
 
-    mode: Literal["colregs", "paper"] = "colregs"
+    mode: Literal["colregs", "paper", "none"] = "colregs"
     filter: Literal["imm", "cv-paper"] = "imm"
     lookahead_m: Positive = 400.0
     #: Circle of acceptance of every waypoint, and so where the path ends: the last waypoint is
