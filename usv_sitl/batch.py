@@ -13,7 +13,7 @@ from ais_gateway.nmea import AisDecoder
 from ais_gateway.transponder import TransponderBank
 from autopilot.core import AutopilotCore, OwnFix, decision_changed, noise_for
 from autopilot.mission import from_scenario
-from sitl_plant.vehicle.firmware import Mode
+from sitl_plant.vehicle.firmware import Firmware, Mode
 from sitl_plant.world import World, locate
 from usv_sitl.record import RecordWriter
 from usv_wire.geodesy import LocalFrame
@@ -49,23 +49,62 @@ class _Locator:
         return found
 
 
+@dataclass
+class _Companion:
+    """One own ship's autopilot, fed and obeyed as the companion computer beside her would be."""
+
+    core: AutopilotCore
+    firmware: Firmware
+    index: int  # her place among the world's vessels
+    last: Decision | None = None
+    finished: bool = False
+    next_tracks_s: float = 0.0
+
+    def tick(self, me: Truth, t: float, writer: RecordWriter) -> None:
+        fix = OwnFix(me.utc_s, me.lat_deg, me.lon_deg, me.heading_deg, me.cog_deg, me.sog_m_s)
+        command = self.core.tick(fix)
+        decision = self.core.decision_message(fix.t_s, command)
+        if decision_changed(self.last, decision):
+            writer.decision(decision)
+            self.last = decision
+        if command.finished:
+            self.firmware.set_mode(Mode.HOLD, t)
+            self.finished = True
+            return
+        self.firmware.set_guided_heading(command.course_rad, command.speed_m_s, t)
+        if t + 1e-9 >= self.next_tracks_s:
+            writer.tracks(self.core.tracks_message(fix.t_s))
+            self.next_tracks_s += TRACKS_PERIOD_S
+
+
+def companions(
+    scenario: Scenario, world: World, frame: LocalFrame, mode: str | None
+) -> list[_Companion]:
+    """An autopilot for every own ship; each hears the others only by AIS (their transponders
+    are in the same bank and the same radio as every other ship's)."""
+    out = []
+    for spec in scenario.own_ships:
+        index, vessel = next((i, v) for i, v in enumerate(world.vessels) if v.mmsi == spec.mmsi)
+        assert vessel.firmware is not None
+        core = AutopilotCore(
+            spec.mmsi,
+            from_scenario(scenario, spec.mmsi),
+            spec.speed_m_s,
+            scenario.colav,
+            frame,
+            noise_for(scenario.ais),
+            mode,
+        )
+        out.append(_Companion(core, vessel.firmware, index))
+    return out
+
+
 def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
-    """Run the scenario to its end (or arrival) and write the run folder to ``out``."""
+    """Run the scenario to its end (or the arrival of every own ship) and write the run folder
+    to ``out``."""
     world = World(scenario)
-    own = world.vessels[0]
-    assert own.firmware is not None
-    fw = own.firmware
     frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
-    own_spec = scenario.own_ships[0]
-    core = AutopilotCore(
-        own.mmsi,
-        from_scenario(scenario, own.mmsi),
-        own_spec.speed_m_s,
-        scenario.colav,
-        frame,
-        noise_for(scenario.ais),
-        mode,
-    )
+    crew = companions(scenario, world, frame, mode)
     bank = TransponderBank(scenario.ais, scenario.seed)
     decoder = AisDecoder("sim")
     writer = RecordWriter(out, frame, scenario.start_unix_s)
@@ -73,14 +112,13 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
     result = BatchResult()
     locate = _Locator(frame)
     next_tick = 0.0
-    next_tracks_record = 0.0
-    last_decision: Decision | None = None
     while world.t_s < scenario.duration_s:
         world.step()
         t = world.t_s
-        if fw.mode is Mode.MANUAL and fw.boot_complete(t):
-            fw.set_mode(Mode.GUIDED, t)
-            fw.arm(t)
+        for c in crew:
+            if c.firmware.mode is Mode.MANUAL and c.firmware.boot_complete(t):
+                c.firmware.set_mode(Mode.GUIDED, t)
+                c.firmware.arm(t)
         truths = world.truth(located=False)
         locate.step()
         if writer.wants_truth(t, truths[0].mmsi):
@@ -94,30 +132,23 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
                         nmea.write(tagged_line(item))
                     elif isinstance(item, AisPosition):
                         result.reports += 1
-                        core.on_report(item)
+                        for c in crew:
+                            c.core.on_report(item)
                         tick_now = True
                     elif isinstance(item, AisStatic):
-                        core.on_static(item)
+                        for c in crew:
+                            c.core.on_static(item)
         if not tick_now:
             continue
         next_tick = max(next_tick, t) + PLANNER_PERIOD_S if t + 1e-9 >= next_tick else next_tick
-        me = locate(truths[0])
-        fix = OwnFix(me.utc_s, me.lat_deg, me.lon_deg, me.heading_deg, me.cog_deg, me.sog_m_s)
-        command = core.tick(fix)
-        decision = core.decision_message(fix.t_s, command)
-        if decision_changed(last_decision, decision):
-            writer.decision(decision)
-            last_decision = decision
-        if command.finished:
+        for c in crew:
+            if not c.finished:
+                c.tick(locate(truths[c.index]), t, writer)
+        if all(c.finished for c in crew):
             for tr in truths:
                 writer.truth(locate(tr), last=True)
-            fw.set_mode(Mode.HOLD, t)
             result.arrived = True
             break
-        fw.set_guided_heading(command.course_rad, command.speed_m_s, t)
-        if t + 1e-9 >= next_tracks_record:
-            writer.tracks(core.tracks_message(fix.t_s))
-            next_tracks_record += TRACKS_PERIOD_S
     writer.close()
     nmea.close()
     result.sim_s = world.t_s

@@ -68,9 +68,9 @@ def summary_lines(folder: Path, summary: dict) -> list[str]:
     ]
     for e in summary["encounters"]:
         status = "compliant" if e["compliant"] else "NOT COMPLIANT"
+        who = f"{e['own_mmsi']} -> {e['target_mmsi']}" if "own_mmsi" in e else e["target_mmsi"]
         lines.append(
-            f"  {e['target_mmsi']}: {e['situation']} (rule {e['rule']}), "
-            f"min {e['min_separation_m']} m: {status}"
+            f"  {who}: {e['situation']} (rule {e['rule']}), min {e['min_separation_m']} m: {status}"
         )
         for v in e["violations"]:
             lines.append(

@@ -129,7 +129,13 @@ class Record:
 
     @property
     def own_mmsi(self) -> int:
-        return next(m for m, r in self.roles.items() if r == "own")
+        return self.own_mmsis[0]
+
+    @property
+    def own_mmsis(self) -> list[int]:
+        """Every own ship of the run, in the scenario's order (the order of the first truth
+        rows)."""
+        return [m for m, r in self.roles.items() if r == "own"]
 
 
 def _columns(

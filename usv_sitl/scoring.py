@@ -29,9 +29,11 @@ def _series(rec: Record, mmsi: int) -> dict[str, np.ndarray]:
     return {k: np.asarray(v) for k, v in rec.truth[mmsi].items()}
 
 
-def separation(scenario: Scenario, rec: Record, target: int) -> dict[str, Any]:
+def separation(
+    scenario: Scenario, rec: Record, target: int, own_mmsi: int | None = None
+) -> dict[str, Any]:
     s = scenario.scoring
-    own, tgt = _series(rec, rec.own_mmsi), _series(rec, target)
+    own, tgt = _series(rec, own_mmsi or rec.own_mmsi), _series(rec, target)
     times, oi, ti = np.intersect1d(
         np.round(own["t_s"], 1), np.round(tgt["t_s"], 1), return_indices=True
     )
@@ -81,10 +83,13 @@ def encounter_summary(sep: dict[str, Any], episodes: list[Encounter]) -> dict[st
     }
 
 
-def path_scores(scenario: Scenario, rec: Record) -> dict[str, float | None]:
-    own_spec = next(o for o in scenario.own_ships if o.mmsi == rec.own_mmsi)
+def path_scores(
+    scenario: Scenario, rec: Record, own_mmsi: int | None = None
+) -> dict[str, float | None]:
+    mmsi = own_mmsi or rec.own_mmsi
+    own_spec = next(o for o in scenario.own_ships if o.mmsi == mmsi)
     wps = np.asarray(own_spec.waypoints_m, dtype=float)
-    own = _series(rec, rec.own_mmsi)
+    own = _series(rec, mmsi)
     pts = np.stack([own["north_m"], own["east_m"]], axis=1)
     dists = np.full(len(pts), np.inf)
     for a, b in itertools.pairwise(wps):
@@ -144,11 +149,51 @@ def tracking_scores(rec: Record) -> dict[str, float | None]:
 
 
 def score(scenario: Scenario, rec: Record) -> dict[str, Any]:
-    targets = sorted(m for m, r in rec.roles.items() if r == "target")
-    verdict = judge.assess(scenario, rec)
+    """The run's scores; with several own ships, each one's under ``own_ships`` and the run's
+    (every own ship's encounters, violations and departures; each pair's closest pass once)
+    at the top."""
+    owns = rec.own_mmsis
+    if len(owns) == 1:
+        return score_own(scenario, rec, owns[0])
+    each = [score_own(scenario, rec, m) for m in owns]
+    pairs: dict[frozenset[int], dict[str, Any]] = {}
+    for own, s in zip(owns, each, strict=True):
+        for e in s["encounters"]:
+            pairs.setdefault(frozenset((own, e["target_mmsi"])), e)
+    by_rule: dict[str, int] = {}
+    for s in each:
+        for rule, n in s["violations_by_rule"].items():
+            by_rule[rule] = by_rule.get(rule, 0) + n
+    return {
+        "scenario": scenario.name,
+        "collisions": sum(e["collision"] for e in pairs.values()),
+        "near_misses": sum(e["near_miss"] for e in pairs.values()),
+        "min_separation_m": min(e["min_separation_m"] for e in pairs.values()),
+        "colregs_compliant": {
+            k: sum(s["colregs_compliant"][k] for s in each) for k in ("count", "total")
+        },
+        "violations": sum(s["violations"] for s in each),
+        "departures": sum(s["departures"] for s in each),
+        "judge_standard": each[0]["judge_standard"],
+        "judge_standard_version": VERSION,
+        "violations_by_rule": dict(sorted(by_rule.items())),
+        "encounters": [
+            e | {"own_mmsi": m} for m, s in zip(owns, each, strict=True) for e in s["encounters"]
+        ],
+        "other_ships": [x for s in each for x in s["other_ships"]],
+        "path": each[0]["path"],
+        "tracking": each[0]["tracking"],
+        "own_ships": [{"mmsi": m, **s} for m, s in zip(owns, each, strict=True)],
+    }
+
+
+def score_own(scenario: Scenario, rec: Record, own_mmsi: int) -> dict[str, Any]:
+    """The scores of one own ship: towards every other vessel, the other own ships among them."""
+    targets = sorted(m for m in rec.roles if m != own_mmsi)
+    verdict = judge.assess(scenario, rec, own_mmsi)
     encounters = [
         encounter_summary(
-            separation(scenario, rec, t), [e for e in verdict.own if e.other_mmsi == t]
+            separation(scenario, rec, t, own_mmsi), [e for e in verdict.own if e.other_mmsi == t]
         )
         for t in targets
     ]
@@ -166,6 +211,6 @@ def score(scenario: Scenario, rec: Record) -> dict[str, Any]:
         "violations_by_rule": verdict.by_rule(),
         "encounters": encounters,
         "other_ships": verdict.as_dict()["other_ships"],
-        "path": path_scores(scenario, rec),
+        "path": path_scores(scenario, rec, own_mmsi),
         "tracking": tracking_scores(rec),
     }

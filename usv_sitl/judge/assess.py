@@ -147,11 +147,14 @@ def plans(scenario: Scenario) -> dict[int, Plan]:
     }
 
 
-def assess(scenario: Scenario, rec: Record) -> RunVerdict:
+def assess(scenario: Scenario, rec: Record, own_mmsi: int | None = None) -> RunVerdict:
+    """The conduct of the own ship ``own_mmsi`` (the first, by default) towards every other
+    vessel of the record (the other own ships among them), and theirs towards her."""
     judge = scenario.judge
     series = tracks(rec, plans(scenario))
-    own: Track = series[rec.own_mmsi]
-    pairs = {m: Pair.of(own, t) for m, t in series.items() if m != rec.own_mmsi}
+    subject = rec.own_mmsi if own_mmsi is None else own_mmsi
+    own: Track = series[subject]
+    pairs = {m: Pair.of(own, t) for m, t in series.items() if m != subject}
     judged = [x for p in pairs.values() for x in conduct(p, judge)]
     others = [e for p in pairs.values() for e, _ in conduct(p.mirrored(), judge)]
     acted_s: dict[int, float | None] = {}  # when her action began, by id() of the episode
