@@ -49,6 +49,7 @@ class AutopilotCore:
         self.colav = colav
         self.tracker = Tracker(mmsi, colav.filter, noise)
         path = [frame.to_local(lat, lon) for lat, lon in path_latlon]
+        self.path_ne = path
         self.planner: Planner = make_planner(colav, path, planned_speed_m_s, mode)
         self.mode = self.planner.mode
         self.last_command: Command | None = None

@@ -7,6 +7,9 @@ AIS_NMEA = "ais/nmea"
 AIS_STATUS = "ais/status"
 AIS_POSITION_ALL = "ais/vessel/*/position"
 AIS_STATIC_ALL = "ais/vessel/*/static"
+PICTURE_ALL = "usv/*/picture"
+TRACKS_ALL = "usv/*/tracks"
+DECISION_ALL = "usv/*/decision"
 
 
 def truth(mmsi: int) -> str:
@@ -27,6 +30,11 @@ def usv_tracks(mmsi: int) -> str:
 
 def usv_decision(mmsi: int) -> str:
     return f"usv/{mmsi}/decision"
+
+
+def usv_picture(mmsi: int) -> str:
+    """What the autopilot sees and makes of it (own ship, path, each contact), for a viewer."""
+    return f"usv/{mmsi}/picture"
 
 
 def alive(process: str, ident: str) -> str:

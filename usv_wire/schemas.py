@@ -139,6 +139,57 @@ class Decision(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
     rules: list[str] = []  # the rules they cite
 
 
+class OwnView(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
+    """The own ship as the autopilot knows her (her vehicle's telemetry)."""
+
+    lat_deg: float
+    lon_deg: float
+    heading_deg: float
+    cog_deg: float
+    sog_m_s: float
+
+
+class ContactView(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_fields=True):
+    """One tracked ship as the autopilot sees her: the track (position covariance in m^2, north
+    and east), her CPA on the own ship's present course and speed (what a chart plotter shows),
+    where both ships would be then, whether rule 7 finds a risk, and the situation of the
+    encounter the planner holds with her (None when none is in hand)."""
+
+    mmsi: int
+    lat_deg: float
+    lon_deg: float
+    sog_m_s: float
+    cog_deg: float
+    cov_nn_m2: float
+    cov_ne_m2: float
+    cov_ee_m2: float
+    age_s: float
+    range_m: float
+    dcpa_m: float
+    tcpa_s: float
+    safe_m: float
+    risky: bool
+    situation: str | None = None
+    cpa_own_lat_deg: float
+    cpa_own_lon_deg: float
+    cpa_lat_deg: float
+    cpa_lon_deg: float
+
+
+class Picture(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_fields=True):
+    """``usv/{mmsi}/picture``: the autopilot's picture at ``t_s`` (its vehicle's clock), for a
+    viewer attaching at any time: the planned path (lat, lon), the default safe distance, the
+    own ship and every contact. Published once a second."""
+
+    t_s: float
+    mmsi: int
+    mode: str
+    safe_distance_m: float
+    path: list[tuple[float, float]]
+    own: OwnView
+    contacts: list[ContactView]
+
+
 T = TypeVar("T")
 
 
