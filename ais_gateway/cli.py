@@ -9,9 +9,11 @@ import time
 from pathlib import Path
 
 from ais_gateway.gateway import Gateway
+from ais_gateway.nmea_out import TargetFeed
 from ais_gateway.sources import log_file, network, serial_port, sim
 from ais_gateway.transponder import TransponderBank
 from usv_wire import keys
+from usv_wire.nmea_udp import add_nmea_out_argument
 from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
@@ -25,6 +27,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     common.add_argument("--record", type=Path, metavar="FILE", help="append a time-tagged log")
     common.add_argument("--status-period", type=float, default=10.0, metavar="S")
     common.add_argument("--log-level", default="INFO")
+    add_nmea_out_argument(common, "the targets' !AIVDM sentences")
     add_zenoh_arguments(common)
     sub = parser.add_subparsers(dest="source", required=True)
     p = sub.add_parser("sim", parents=[common], help="transponder model over sim/truth/*")
@@ -58,7 +61,8 @@ def main(argv: list[str] | None = None) -> int:
         log.error("%s", exc)
         return 2
     with zenoh_options(args).open() as session:
-        gateway = Gateway(args.source, session, args.record, args.status_period)
+        feed = TargetFeed(args.nmea_out) if args.nmea_out else None
+        gateway = Gateway(args.source, session, args.record, args.status_period, tap=feed)
         tokens = []
 
         def ready() -> None:  # alive once the source can hear (a serial port: once it is open)
@@ -84,6 +88,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         finally:
             gateway.close(last_t)
+            if feed is not None:
+                feed.close()
             for token in tokens:
                 token.undeclare()
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
@@ -32,7 +33,9 @@ class Gateway:
         session: zenoh.Session | None,
         record: Path | None = None,
         status_period_s: float = 10.0,
+        tap: Callable[[NmeaSample], None] | None = None,
     ) -> None:
+        """``tap``: called with every sentence taken in (the NMEA feed to a plotter)."""
         self.decoder = AisDecoder(source)
         self.session = session
         self.status_period_s = status_period_s
@@ -40,6 +43,7 @@ class Gateway:
         self._record: IO[str] | None = open(record, "a", encoding="ascii") if record else None  # noqa: SIM115
         self._next_status_t: float | None = None
         self.published = 0
+        self.tap = tap
 
     def _put(self, key: str, payload: bytes) -> None:
         if self.session is None:
@@ -54,6 +58,8 @@ class Gateway:
         for out in outputs:
             if isinstance(out, NmeaSample):
                 self._put(keys.AIS_NMEA, Codec.encode(out))
+                if self.tap is not None:
+                    self.tap(out)
                 if self._record is not None:
                     self._record.write(tagged_line(out))
             elif isinstance(out, AisPosition):

@@ -11,8 +11,10 @@ from autopilot.core import AutopilotCore, noise_for
 from autopilot.link import CommandRejected, LinkTimeout, VehicleLink
 from autopilot.mission import MissionError, from_qgc_wpl, from_scenario
 from autopilot.node import AutopilotNode
+from autopilot.own_nmea import OwnShipFeed
 from usv_wire import keys
 from usv_wire.geodesy import LocalFrame
+from usv_wire.nmea_udp import add_nmea_out_argument
 from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import Ais, Colav, ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
@@ -30,6 +32,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument("--mode", choices=["paper", "colregs"], help="default: the scenario's")
     parser.add_argument("--arm-timeout", type=float, default=60.0, metavar="S")
     parser.add_argument("--log-level", default="INFO")
+    add_nmea_out_argument(parser, "the own ship's RMC, HDT and !AIVDO")
     add_zenoh_arguments(parser)
     return parser.parse_args(argv)
 
@@ -61,7 +64,8 @@ def main(argv: list[str] | None = None) -> int:
         frame = frame or LocalFrame(*path[0])
         core = AutopilotCore(args.mmsi, path, speed, colav, frame, noise, args.mode)
         with zenoh_options(args).open() as session:
-            node = AutopilotNode(core, link, session, speed)
+            own_nmea = OwnShipFeed(args.mmsi, args.nmea_out) if args.nmea_out else None
+            node = AutopilotNode(core, link, session, speed, own_nmea)
             node.take_command(args.arm_timeout)
             token = session.liveliness().declare_token(keys.alive("autopilot", str(args.mmsi)))
             log.info("ready: %s mode, %d waypoints, %.1f m/s", core.mode, len(path), speed)

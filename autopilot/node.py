@@ -22,6 +22,8 @@ import zenoh
 from autopilot.core import AutopilotCore, OwnFix, decision_changed
 from autopilot.helm.command import Command
 from autopilot.link import GUIDED, HOLD, VehicleLink
+from autopilot.own_nmea import OwnShipFeed
+from autopilot.picture import picture
 from usv_wire import keys
 from usv_wire.schemas import AisPosition, AisStatic, Codec, Decision
 
@@ -43,7 +45,12 @@ class NodeStats:
 
 class AutopilotNode:
     def __init__(
-        self, core: AutopilotCore, link: VehicleLink, session: zenoh.Session, speed_m_s: float
+        self,
+        core: AutopilotCore,
+        link: VehicleLink,
+        session: zenoh.Session,
+        speed_m_s: float,
+        own_nmea: OwnShipFeed | None = None,
     ) -> None:
         self.core = core
         self.link = link
@@ -60,6 +67,8 @@ class AutopilotNode:
         self._static_codec = Codec(AisStatic)
         self._tracks_pub = session.declare_publisher(keys.usv_tracks(core.mmsi))
         self._decision_pub = session.declare_publisher(keys.usv_decision(core.mmsi))
+        self._picture_pub = session.declare_publisher(keys.usv_picture(core.mmsi))
+        self.own_nmea = own_nmea  # the own ship to a chart plotter, if asked
         self._last_decision: Decision | None = None
         self._next_tick = self._next_tracks = self._next_ais = self._next_heartbeat = 0.0
         self._commanding = False
@@ -133,6 +142,8 @@ class AutopilotNode:
         heading = s.heading_deg if not math.isnan(s.heading_deg) else s.course_deg
         fix = OwnFix(now, s.lat_deg, s.lon_deg, heading, s.course_deg, s.speed_m_s)
         command = self.core.tick(fix)
+        if self.own_nmea is not None:
+            self.own_nmea.observe(fix)
         if self._commanding and not self.finished:
             if command.finished:
                 log.info("last waypoint reached: HOLD")
@@ -142,9 +153,9 @@ class AutopilotNode:
             else:
                 self.link.send_course_speed(math.degrees(command.course_rad), command.speed_m_s)
                 self.stats.setpoints += 1
-        self._publish(now, command)
+        self._publish(now, command, fix)
 
-    def _publish(self, now: float, command: Command) -> None:
+    def _publish(self, now: float, command: Command, fix: OwnFix) -> None:
         decision = self.core.decision_message(now, command)
         if decision_changed(self._last_decision, decision):
             self._decision_pub.put(Codec.encode(decision))
@@ -156,6 +167,7 @@ class AutopilotNode:
         tracks = self.core.tracks_message(now)  # once, for Zenoh and for the vehicle
         if tracks_due:
             self._tracks_pub.put(Codec.encode(tracks))
+            self._picture_pub.put(Codec.encode(picture(self.core, fix)))
             self._next_tracks = now + TRACKS_PERIOD_S
         if ais_due:
             for t in tracks.tracks:
