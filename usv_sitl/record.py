@@ -13,7 +13,7 @@ from typing import IO, Any
 import msgspec
 
 from usv_wire.geodesy import LocalFrame
-from usv_wire.schemas import Decision, Tracks, Truth
+from usv_wire.schemas import Decision, Picture, Tracks, Truth
 
 TRUTH_FIELDS = [
     "t_s",
@@ -49,6 +49,7 @@ class RecordWriter:
         self._truth = self._csv("truth.csv", TRUTH_FIELDS)
         self._tracks = self._csv("tracks.csv", TRACK_FIELDS)
         self._decisions = self._open("decisions.jsonl")
+        self._pictures: IO[str] | None = None  # opened at the first picture (none in a batch)
         self._next_truth: dict[int, float] = defaultdict(float)
 
     def _open(self, name: str) -> IO[str]:
@@ -107,6 +108,13 @@ class RecordWriter:
         line = msgspec.to_builtins(d)
         line["t_s"] = round(d.t_s - self.start, 3)
         self._decisions.write(json.dumps(line) + "\n")
+
+    def picture(self, p: Picture) -> None:
+        """The autopilot's picture, once a second, as sent (``t_s`` its clock, Unix seconds),
+        for the replay of ``usv-sitl view``."""
+        if self._pictures is None:
+            self._pictures = self._open("picture.jsonl")
+        self._pictures.write(msgspec.json.encode(p).decode() + "\n")
 
     def close(self) -> None:
         for f in self._files:
