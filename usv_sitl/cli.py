@@ -10,8 +10,9 @@ import sys
 import time
 from pathlib import Path
 
-from usv_sitl import batch, launcher
+from usv_sitl import attachments, batch, launcher
 from usv_sitl.processes import ProcessDied
+from usv_sitl.view import command as view_command
 from usv_wire.process import configure_logging
 from usv_wire.scenario import ScenarioError, load
 
@@ -32,9 +33,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         p.add_argument("--mode", choices=["paper", "colregs"])
         if name == "run":
             p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
+            attachments.add_arguments(p)
     for name in ("score", "report"):
         p = sub.add_parser(name, help="recompute summary.json and report.png of a run folder")
         p.add_argument("folder", type=Path)
+    view_command.add_parsers(sub)
     return parser.parse_args(argv)
 
 
@@ -85,6 +88,8 @@ def _print_summary(folder: Path, summary: dict) -> None:
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     configure_logging(args.log_level)
+    if args.command in view_command.COMMANDS:
+        return view_command.main(args)
     if args.command in ("score", "report"):
         if not (args.folder / "scenario.toml").exists():
             log.error("%s: not a run folder (no scenario.toml)", args.folder)
@@ -114,7 +119,8 @@ def main(argv: list[str] | None = None) -> int:
         log.error("--speedup: must be positive")
         return 2
     try:
-        outcome = launcher.run(scenario, args.scenario, out, args.speedup, mode)
+        extras = attachments.from_args(args)
+        outcome = launcher.run(scenario, args.scenario, out, args.speedup, mode, extras)
     except (ProcessDied, TimeoutError) as exc:
         log.error("run failed: %s", exc)
         return 1
@@ -125,6 +131,8 @@ def main(argv: list[str] | None = None) -> int:
             {"arrived": outcome.arrived, "sim_s": outcome.sim_s, "wall_s": round(outcome.wall_s, 1)}
         )
     )
+    if extras.mcap is not None:
+        return view_command.export(out, extras.mcap)
     return 0
 
 

@@ -25,12 +25,13 @@ from pathlib import Path
 import zenoh
 
 from usv_sitl import record, report, scoring
+from usv_sitl.attachments import Attachments
 from usv_sitl.processes import ManagedProcess, ProcessDied, free_port, free_udp_port
 from usv_wire import keys
 from usv_wire.geodesy import LocalFrame
 from usv_wire.mavlink_io import Transport
 from usv_wire.scenario import Scenario
-from usv_wire.schemas import Codec, Decision, Tracks, Truth
+from usv_wire.schemas import Codec, Decision, Picture, Tracks, Truth
 from usv_wire.session import ZenohOptions
 
 log = logging.getLogger("usv-sitl")
@@ -56,6 +57,7 @@ class _Recorder:
         self.writer = record.RecordWriter(folder, frame, scenario.start_unix_s)
         self.truth_codec, self.tracks_codec = Codec(Truth), Codec(Tracks)
         self.decision_codec = Codec(Decision)
+        self.picture_codec = Codec(Picture)
         self.sim_s = 0.0
         self.utc_s = scenario.start_unix_s
         self.decision: Decision | None = None
@@ -69,6 +71,7 @@ class _Recorder:
             session.declare_subscriber(keys.TRUTH_ALL, self._on_truth),
             session.declare_subscriber("usv/*/tracks", self._on_tracks),
             session.declare_subscriber("usv/*/decision", self._on_decision),
+            session.declare_subscriber(keys.PICTURE_ALL, self._on_picture),
         ]
 
     # Zenoh callbacks: decode and append only (file writes are short and ordered per key)
@@ -95,6 +98,12 @@ class _Recorder:
             self.decision = decision
             self.finished = self.finished or decision.behaviour == "finished"
 
+    def _on_picture(self, sample: zenoh.Sample) -> None:
+        picture = self.picture_codec.decode(sample.payload.to_bytes())
+        if picture is not None:
+            with self.lock:
+                self.writer.picture(picture)
+
     def pump_mavlink(self) -> None:
         for msg in self.mav.poll():
             self.tlog.write(struct.pack(">Q", int(self.utc_s * 1e6)) + msg.get_msgbuf())
@@ -114,8 +123,14 @@ def _alive(session: zenoh.Session, key: str) -> Callable[[], bool]:
 
 
 def run(
-    scenario: Scenario, scenario_path: Path, out: Path, speedup: float, mode: str | None
+    scenario: Scenario,
+    scenario_path: Path,
+    out: Path,
+    speedup: float,
+    mode: str | None,
+    attachments: Attachments | None = None,
 ) -> RunOutcome:
+    attachments = attachments or Attachments()
     out.mkdir(parents=True, exist_ok=True)
     shutil.copy(scenario_path, out / "scenario.toml")
     hub = f"tcp/127.0.0.1:{free_port()}"
@@ -180,6 +195,12 @@ def run(
         "usv-ais": keys.alive("ais", "sim"),
         "usv-autopilot": keys.alive("autopilot", str(own.mmsi)),
     }
+    commands["usv-plant"] += attachments.plant_args()
+    commands["usv-ais"] += attachments.nmea_args()
+    commands["usv-autopilot"] += attachments.nmea_args()
+    view_port = attachments.view_port or free_port()
+    view_argv = attachments.view_command(py, config, view_port, scenario.name)
+    log.info("zenoh hub %s (to watch: usv-sitl view --zenoh-connect %s)", hub, hub)
     (out / "ais.nmea").unlink(missing_ok=True)
     recorder = _Recorder(out, scenario, tlog_port)
     procs: list[ManagedProcess] = []
@@ -187,9 +208,16 @@ def run(
     with ZenohOptions(listen=(hub,)).open() as session:
         subscribers = recorder.attach(session)
         try:
+            if attachments.view:  # first, so that it sees the run from its start
+                procs.append(ManagedProcess("usv-sitl-view", view_argv, out / "usv-sitl-view.log"))
+                procs[0].wait_until(
+                    _alive(session, keys.alive("view", str(view_port))), 60, "ready"
+                )
+                log.info("view: http://%s:%d/", attachments.view_host, view_port)
+                wall0 = time.monotonic()  # the run's wall time as without it
             for name, argv in commands.items():  # all at once; each waits for what it needs
                 procs.append(ManagedProcess(name, argv, out / f"{name}.log"))
-            for proc in procs:
+            for proc in procs[1 if attachments.view else 0 :]:
                 proc.wait_until(_alive(session, tokens[proc.name]), 60.0, "ready")
                 log.info("%s ready", proc.name)
             _supervise(scenario, speedup, recorder, procs, wall0)
