@@ -41,6 +41,11 @@ def _angle(value_deg: float, degree_digits: int, hemispheres: str) -> tuple[str,
     return f"{int(degrees):0{degree_digits}d}{minutes:08.5f}", hemisphere
 
 
+def _degrees(value_deg: float, digits: int) -> str:
+    """An angle in [0, 360) as written (359.96 at one digit is 0.0, not 360.0)."""
+    return f"{round(value_deg % 360.0, digits) % 360.0:.{digits}f}"
+
+
 def rmc(fix: OwnFix) -> str:
     """Recommended minimum data, NMEA 2.3 (mode indicator A, autonomous); no magnetic
     variation (the fix gives true courses only)."""
@@ -50,14 +55,14 @@ def rmc(fix: OwnFix) -> str:
     lon, ew = _angle(fix.lon_deg, 3, "EW")
     body = (
         f"{RMC_TALKER}RMC,{time.strftime('%H%M%S', utc)}.{hundredths:02d},A,{lat},{ns},{lon},{ew},"
-        f"{fix.speed_m_s * KN_PER_M_S:.2f},{fix.course_deg % 360.0:.2f},"
+        f"{fix.speed_m_s * KN_PER_M_S:.2f},{_degrees(fix.course_deg, 2)},"
         f"{time.strftime('%d%m%y', utc)},,,A"
     )
     return sentence(body)
 
 
 def hdt(fix: OwnFix) -> str:
-    return sentence(f"{HDT_TALKER}HDT,{fix.heading_deg % 360.0:.1f},T")
+    return sentence(f"{HDT_TALKER}HDT,{_degrees(fix.heading_deg, 1)},T")
 
 
 def vdo(fix: OwnFix, mmsi: int) -> list[str]:
