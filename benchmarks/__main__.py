@@ -6,7 +6,7 @@ import argparse
 import importlib
 import logging
 
-SUITES = ["plant", "ais", "tracking", "batch", "path", "scenarios", "repeatability"]
+SUITES = ["plant", "ais", "tracking", "batch", "path", "scenarios", "repeatability", "view"]
 
 
 def main() -> None:

@@ -244,7 +244,7 @@ def test_live_page_shows_the_encounter_as_it_happens(watch, tmp_path):
         )
         assert "rule 14" in page.inner_text("#rules")
         assert re.fullmatch(r"\d+\.\dx", page.inner_text("#speedup")), page.inner_text("#speedup")
-        assert page.locator(f'.ais[data-mmsi="{MEETING}"]').count() == 1  # her reports drawn
+        assert page.locator(f'.ais[data-mmsi="{MEETING}"]').count() >= 1  # her reports drawn
         page.screenshot(path=str(artefacts() / "view-live.png"))
         assert watch.run.alive
         assert console.errors == []
@@ -532,3 +532,19 @@ def test_mcap_of_the_run_reads_back_with_foxglove_schemas_and_the_record(watch, 
     assert len(messages["/tracks/211000101"]) > 100
     geo = json.loads(messages["/map/geojson"][len(own) // 2][1]["geojson"])
     assert {f["properties"].get("mmsi") for f in geo["features"]} >= {OWN, MEETING, ABEAM}
+
+
+# -- the cost of watching ---------------------------------------------------------------------
+
+
+@pytest.mark.slow
+def test_a_page_attached_keeps_the_runs_speedup_within_10_percent(tmp_path):
+    """The benchmark's measurement (``python -m benchmarks view``), two pairs at a speedup the
+    machine cannot hold, where any CPU the view and the page take would show."""
+    from benchmarks.bench_view import _run
+
+    bare, watched = [], []
+    for i in range(2):
+        bare.append(_run(tmp_path / f"bare{i}", 400.0, page=False))
+        watched.append(_run(tmp_path / f"page{i}", 400.0, page=True))
+    assert max(watched) >= 0.9 * max(bare), (bare, watched)

@@ -31,8 +31,7 @@ class Attachments:
         return [
             python,
             "-m",
-            "usv_sitl.cli",
-            "view",
+            "usv_sitl.view",
             "--host",
             self.view_host,
             "--port",

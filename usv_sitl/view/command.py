@@ -16,16 +16,20 @@ log = logging.getLogger("usv-sitl")
 COMMANDS = ("view", "export")
 
 
-def add_parsers(sub: Any) -> None:
-    p = sub.add_parser(
-        "view",
-        help="the live web view of a running system (over Zenoh), or the replay of a run folder",
-    )
+def add_view_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("folder", type=Path, nargs="?", help="a run folder to replay")
     p.add_argument("--host", default=DEFAULT_HOST, help="address to serve on (default loopback)")
     p.add_argument("--port", type=int, default=0, help="port to serve on (default: a free one)")
     p.add_argument("--title", default="", help="the page's title (live)")
     add_zenoh_arguments(p)
+
+
+def add_parsers(sub: Any) -> None:
+    p = sub.add_parser(
+        "view",
+        help="the live web view of a running system (over Zenoh), or the replay of a run folder",
+    )
+    add_view_arguments(p)
     p = sub.add_parser("export", help="a run folder as MCAP with Foxglove's schemas")
     p.add_argument("folder", type=Path)
     p.add_argument("--mcap", type=Path, required=True, metavar="FILE")

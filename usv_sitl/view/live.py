@@ -4,7 +4,9 @@ Each key has a ring channel as its handler: Zenoh's own thread only puts the sam
 never waits (when the view falls behind, the oldest samples are dropped, which for the truth at
 10 Hz of sim time times the speedup is the decimation a browser needs anyway). One thread of
 ours takes the samples out, decodes them (a bad payload is counted and dropped by
-:class:`Codec`) and applies them to the scene under its lock.
+:class:`Codec`) and applies them to the scene under its lock. Of the truth it decodes only the
+latest sample of each vessel in each batch (every ``POLL_S`` of wall time): what the page
+draws, and plenty for trails of one point per 5 s of sim time, at a fraction of the work.
 """
 
 from __future__ import annotations
@@ -91,11 +93,16 @@ class LiveFeed:
             (keys.DECISION_ALL, lambda b: self._apply(decision.decode(b), scene.decision)),
         ]
         self._subscribers = [
-            (session.declare_subscriber(key, zenoh.handlers.RingChannel(RING_SIZE)), apply)
+            (
+                session.declare_subscriber(key, zenoh.handlers.RingChannel(RING_SIZE)),
+                apply,
+                key == keys.TRUTH_ALL,  # the latest of each key is enough
+            )
             for key, apply in routes
         ]
         self._stop = threading.Event()
         self.samples = 0
+        self.failed = 0
         self._thread = threading.Thread(target=self._run, name="view-feed", daemon=True)
         self._thread.start()
 
@@ -119,19 +126,40 @@ class LiveFeed:
     def _run(self) -> None:
         while not self._stop.is_set():
             taken = 0
-            for subscriber, apply in self._subscribers:
-                batch: list[bytes] = []
-                while len(batch) < RING_SIZE and (sample := subscriber.try_recv()) is not None:
-                    batch.append(sample.payload.to_bytes())
-                if not batch:
+            for subscriber, apply, latest_only in self._subscribers:
+                payloads = self._take(subscriber, latest_only)
+                if not payloads:
                     continue
                 with self.lock:
-                    for payload in batch:
-                        apply(payload)
-                taken += len(batch)
+                    for payload in payloads:
+                        self._safely(apply, payload)
+                taken += len(payloads)
             self.samples += taken
             if not taken:
                 time.sleep(POLL_S)
+
+    @staticmethod
+    def _take(subscriber: zenoh.Subscriber, latest_only: bool) -> list[bytes]:
+        every: list[bytes] = []
+        latest: dict[str, bytes] = {}
+        for _ in range(RING_SIZE):
+            sample = subscriber.try_recv()
+            if sample is None:
+                break
+            if latest_only:
+                latest[str(sample.key_expr)] = sample.payload.to_bytes()
+            else:
+                every.append(sample.payload.to_bytes())
+        return list(latest.values()) if latest_only else every
+
+    def _safely(self, apply: Callable[[bytes], None], payload: bytes) -> None:
+        """A sample the schema let through but the scene cannot take is dropped, never fatal."""
+        try:
+            apply(payload)
+        except Exception:
+            self.failed += 1
+            if self.failed == 1:
+                log.exception("a sample the view could not take (dropped; later ones counted)")
 
     def before_frame(self, wall_s: float) -> None:
         """Called under the lock before each frame: the speedup the page shows."""
@@ -142,5 +170,5 @@ class LiveFeed:
     def close(self) -> None:
         self._stop.set()
         self._thread.join(timeout=5.0)
-        for subscriber, _ in self._subscribers:
+        for subscriber, _, _ in self._subscribers:
             subscriber.undeclare()

@@ -125,7 +125,10 @@ class Replay:
             scene.reset()
             self._next = 0
         while self._next < len(self.items) and self.items[self._next][0] <= t:
-            apply(scene, self.items[self._next][2])
+            try:
+                apply(scene, self.items[self._next][2])
+            except Exception:  # an odd record line must not stop the replay
+                log.exception("replay: item %d skipped", self._next)
             self._next += 1
         self._fed_s = t
         scene.t_unix_s = t

@@ -5,6 +5,10 @@
 // tracks, the decision in force, the clock); events are what accumulates (trail points, AIS
 // reports, decisions), sent once each. `reset` says the page must forget what it had (a replay
 // that seeked back). Positions are metres north (n) and east (e) of the scene's origin.
+//
+// What accumulates (trails, AIS reports) is drawn once, in metres, inside one group that a
+// zoom or a pan only moves; what changes every frame (vessels, tracks, CPAs, the ring, the
+// path) is drawn anew in screen pixels, so that the work per frame does not grow with the run.
 "use strict";
 
 const SVG_NS = "http://www.w3.org/2000/svg";
@@ -15,8 +19,7 @@ const LOG_LINES = 12;
 
 const page = {
   snapshot: null,
-  trails: new Map(), // mmsi -> [[n, e], ...]
-  reports: new Map(), // mmsi -> [[n, e], ...]
+  trails: new Map(), // mmsi -> the <polyline> of her trail, in metres
   log: [], // decisions, oldest first
   view: { n: 0, e: 0, scale: 0.1 }, // the map's centre (m) and pixels per metre
   fitted: false, // fitted to the path (or the user has zoomed or panned since)
@@ -26,6 +29,7 @@ const page = {
 
 const $ = (id) => document.getElementById(id);
 const svg = $("map");
+const world = $("world");
 const layers = {
   path: $("layer-path"),
   trails: $("layer-trails"),
@@ -106,13 +110,24 @@ function fit() {
 function apply(frame) {
   if (frame.reset) {
     page.trails.clear();
-    page.reports.clear();
+    layers.trails.replaceChildren();
+    layers.ais.replaceChildren();
     page.log = [];
   }
+  const heard = new Map(); // mmsi -> the new reports' path data
   for (const ev of frame.events) {
-    if (ev.k === "trail") push(page.trails, ev.m, [ev.n, ev.e]);
-    else if (ev.k === "ais") push(page.reports, ev.m, [ev.n, ev.e]);
+    if (ev.k === "trail") trailOf(ev.m, frame.snapshot).points.appendItem(worldPoint(ev.n, ev.e));
+    else if (ev.k === "ais") heard.set(ev.m, (heard.get(ev.m) || "") + `M${ev.e} ${ev.n}h0`);
     else if (ev.k === "decision") page.log.push(ev);
+  }
+  for (const [mmsi, d] of heard) {
+    // every AIS report as a small square: a zero-length segment with square caps, 3 px wide
+    const path = document.createElementNS(SVG_NS, "path");
+    path.setAttribute("class", "ais");
+    path.dataset.mmsi = mmsi;
+    path.setAttribute("stroke", colourOf(mmsi, roleOf(frame.snapshot, mmsi)));
+    path.setAttribute("d", d);
+    layers.ais.appendChild(path);
   }
   page.snapshot = frame.snapshot;
   // fit to what there is until the path arrives with the autopilot's first picture
@@ -122,9 +137,22 @@ function apply(frame) {
   panel();
 }
 
-function push(map, key, value) {
-  if (!map.has(key)) map.set(key, []);
-  map.get(key).push(value);
+function worldPoint(n, e) {
+  const p = svg.createSVGPoint();
+  p.x = e;
+  p.y = n;
+  return p;
+}
+
+function trailOf(mmsi, s) {
+  if (!page.trails.has(mmsi)) {
+    const line = document.createElementNS(SVG_NS, "polyline");
+    line.setAttribute("class", "trail");
+    line.setAttribute("stroke", colourOf(mmsi, roleOf(s, mmsi)));
+    layers.trails.appendChild(line);
+    page.trails.set(mmsi, line);
+  }
+  return page.trails.get(mmsi);
 }
 
 function followOwn() {
@@ -137,9 +165,8 @@ function followOwn() {
 function draw() {
   const s = page.snapshot;
   if (!s) return;
+  placeWorld();
   drawPath(s);
-  drawTrails(s);
-  drawReports(s);
   drawRing(s);
   drawTracks(s);
   drawVessels(s);
@@ -163,28 +190,12 @@ function roleOf(s, mmsi) {
   return v ? v.role : "target";
 }
 
-function drawTrails(s) {
-  let html = "";
-  for (const [mmsi, pts] of page.trails) {
-    const v = s.vessels.find((x) => x.mmsi === mmsi);
-    const tail = v ? [...pts, [v.n, v.e]] : pts;
-    html += `<polyline class="trail" stroke="${colourOf(mmsi, roleOf(s, mmsi))}" points="${pointsOf(tail)}"/>`;
-  }
-  layers.trails.innerHTML = html;
-}
-
-function drawReports(s) {
-  // every AIS report as a small square, one path per ship (thousands stay cheap)
-  let html = "";
-  for (const [mmsi, pts] of page.reports) {
-    let d = "";
-    for (const [n, e] of pts) {
-      const [x, y] = toScreen(n, e);
-      d += `M${(x - 1.5).toFixed(1)} ${(y - 1.5).toFixed(1)}h3v3h-3z`;
-    }
-    html += `<path class="ais" data-mmsi="${mmsi}" fill="${colourOf(mmsi, roleOf(s, mmsi))}" d="${d}"/>`;
-  }
-  layers.ais.innerHTML = html;
+function placeWorld() {
+  // metres (x east, y north) to pixels: the same mapping as toScreen, as one transform
+  const { w, h } = size();
+  const v = page.view;
+  const k = v.scale;
+  world.setAttribute("transform", `matrix(${k} 0 0 ${-k} ${w / 2 - v.e * k} ${h / 2 + v.n * k})`);
 }
 
 function drawRing(s) {
