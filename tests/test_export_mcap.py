@@ -12,7 +12,8 @@ import pytest
 from mcap.reader import make_reader
 
 from tests.conftest import CALM
-from usv_sitl.export_mcap import Row, enu_covariance, export, hull_en, yaw_pose
+from usv_sitl.export_mcap import Row, export, hull_en
+from usv_sitl.foxglove_messages import enu_covariance, yaw_pose
 from usv_sitl.foxglove_schemas import NAMES, schema
 
 

@@ -25,15 +25,31 @@ import csv
 import json
 import math
 from collections import Counter
-from collections.abc import Iterable
 from dataclasses import dataclass
-from enum import IntEnum
 from pathlib import Path
 from typing import Any
 
 import msgspec
 from mcap.writer import Writer
 
+from usv_sitl.foxglove_messages import (
+    DELETE_ALL,
+    OWN_COLOUR,
+    PATH_COLOUR,
+    RISK_COLOUR,
+    TARGET_COLOUR,
+    CovarianceType,
+    LineType,
+    LogLevel,
+    entity,
+    enu_covariance,
+    line,
+    location_fix,
+    stamp,
+    text,
+    vector,
+    yaw_pose,
+)
 from usv_sitl.foxglove_schemas import schema_text
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Scenario, load
@@ -43,134 +59,6 @@ KN = 1852.0 / 3600.0
 RING_POINTS = 72
 SCENE_PERIOD_S = 1.0
 HULL_HEIGHT_M = 2.0
-
-
-class CovarianceType(IntEnum):
-    """``foxglove.PositionCovarianceType``."""
-
-    UNKNOWN = 0
-    APPROXIMATED = 1
-    DIAGONAL_KNOWN = 2
-    KNOWN = 3
-
-
-class LogLevel(IntEnum):
-    """``foxglove.LogLevel``."""
-
-    INFO = 2
-    WARNING = 3
-
-
-class LineType(IntEnum):
-    """``foxglove.LineType``."""
-
-    LINE_STRIP = 0
-    LINE_LOOP = 1
-    LINE_LIST = 2
-
-
-DELETE_ALL = 1  # foxglove.SceneEntityDeletionType.ALL
-
-OWN_COLOUR = {"r": 1.0, "g": 0.69, "b": 0.0, "a": 1.0}
-TARGET_COLOUR = {"r": 0.31, "g": 0.76, "b": 0.97, "a": 1.0}
-RISK_COLOUR = {"r": 1.0, "g": 0.3, "b": 0.3, "a": 1.0}
-PATH_COLOUR = {"r": 0.62, "g": 0.7, "b": 0.78, "a": 1.0}
-
-
-# -- Foxglove's types --------------------------------------------------------------------------
-
-
-def stamp(t_unix_s: float) -> dict[str, int]:
-    ns = round(t_unix_s * 1e9)
-    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
-
-
-def vector(x: float, y: float, z: float = 0.0) -> dict[str, float]:
-    return {"x": x, "y": y, "z": z}
-
-
-def yaw_pose(east_m: float, north_m: float, heading_deg: float = 0.0) -> dict[str, Any]:
-    """A pose in the ENU frame ``map`` turned to a heading (clockwise from north)."""
-    yaw = math.radians(90.0 - heading_deg)
-    return {
-        "position": vector(east_m, north_m),
-        "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2.0), "w": math.cos(yaw / 2.0)},
-    }
-
-
-def location_fix(
-    t_unix_s: float,
-    lat_deg: float,
-    lon_deg: float,
-    *,
-    frame_id: str,
-    covariance_enu: list[float] | None = None,
-    covariance_type: CovarianceType = CovarianceType.UNKNOWN,
-    heading_deg: float | None = None,
-    velocity_en: tuple[float, float] | None = None,
-    color: dict[str, float] | None = None,
-) -> dict[str, Any]:
-    msg: dict[str, Any] = {
-        "timestamp": stamp(t_unix_s),
-        "frame_id": frame_id,
-        "latitude": lat_deg,
-        "longitude": lon_deg,
-        "altitude": 0.0,
-        "position_covariance": covariance_enu or [0.0] * 9,
-        "position_covariance_type": int(covariance_type),
-    }
-    if heading_deg is not None and math.isfinite(heading_deg):
-        msg["heading"] = math.radians(heading_deg % 360.0)
-    if velocity_en is not None:
-        msg["velocity"] = vector(*velocity_en)
-    if color is not None:
-        msg["color"] = color
-    return msg
-
-
-def enu_covariance(nn: float, ne: float, ee: float) -> list[float]:
-    """A north/east position covariance as LocationFix's 3x3 ENU, row-major."""
-    return [ee, ne, 0.0, ne, nn, 0.0, 0.0, 0.0, 0.0]
-
-
-def entity(t_unix_s: float, ident: str, **primitives: list[dict[str, Any]]) -> dict[str, Any]:
-    kinds = ("arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models")
-    unknown = set(primitives) - set(kinds)
-    if unknown:
-        raise ValueError(f"not a SceneEntity primitive: {sorted(unknown)}")
-    return {
-        "timestamp": stamp(t_unix_s),
-        "frame_id": "map",
-        "id": ident,
-        "lifetime": {"sec": 0, "nsec": 0},
-        "frame_locked": False,
-        "metadata": [],
-        **{k: primitives.get(k, []) for k in kinds},
-    }
-
-
-def line(points_en: Iterable[tuple[float, float]], kind: LineType, color: dict) -> dict[str, Any]:
-    return {
-        "type": int(kind),
-        "pose": yaw_pose(0.0, 0.0, 90.0),  # identity: yaw 0 in ENU
-        "thickness": 2.0,
-        "scale_invariant": True,
-        "points": [vector(e, n) for e, n in points_en],
-        "color": color,
-        "colors": [],
-        "indices": [],
-    }
-
-
-def text(east_m: float, north_m: float, words: str) -> dict[str, Any]:
-    return {
-        "pose": yaw_pose(east_m, north_m, 90.0),
-        "billboard": True,
-        "font_size": 14.0,
-        "scale_invariant": True,
-        "color": {"r": 1.0, "g": 1.0, "b": 1.0, "a": 1.0},
-        "text": words,
-    }
 
 
 # -- the run folder ----------------------------------------------------------------------------
@@ -441,24 +329,55 @@ def _track_entities(t: float, p: Picture, frame: LocalFrame) -> list[dict[str, A
     return out
 
 
+@dataclass(frozen=True, slots=True, kw_only=True)
+class _Plan:
+    """What every plan-view message draws besides the vessels."""
+
+    frame: LocalFrame
+    path_en: list[tuple[float, float]]
+    safe_m: float
+    names: dict[int, str]
+
+
+def _vessel_at(t: float, r: Row, plan: _Plan) -> tuple[list[dict], list[dict[str, Any]]]:
+    """A vessel's GeoJSON features (hull; the own ship's safe ring) and scene entities."""
+    own_ship = r.role == "own"
+    name = plan.names.get(r.mmsi, str(r.mmsi))
+    features = [_polygon(hull_en(r), plan.frame, {"mmsi": r.mmsi, "name": name})]
+    cube = {  # x along the hull: yaw_pose turns x to the heading
+        "pose": yaw_pose(r.east_m, r.north_m, r.heading_deg),
+        "size": vector(max(r.length_m, 8.0), max(r.beam_m, 3.0), HULL_HEIGHT_M),
+        "color": OWN_COLOUR if own_ship else TARGET_COLOUR,
+    }
+    label = text(r.east_m, r.north_m, name)
+    entities = [entity(t, f"vessel/{r.mmsi}", cubes=[cube], texts=[label])]
+    if own_ship:
+        ring = ring_en(r.east_m, r.north_m, plan.safe_m)
+        features.append(_polygon(ring, plan.frame, {"name": f"safe distance {plan.safe_m:.0f} m"}))
+        entities.append(entity(t, "safe_ring", lines=[line(ring, LineType.LINE_LOOP, OWN_COLOUR)]))
+    return features, entities
+
+
 def _plan_view(
     out: _Out, scenario: Scenario, rows: list[Row], pictures: list[Picture], frame: LocalFrame
 ) -> None:
-    own = scenario.own_ships[0]
-    path_en = [(e, n) for n, e in own.waypoints_m]
-    safe_m = scenario.colav.safe_passing.distance_m
-    names = {o.mmsi: o.name for o in scenario.own_ships} | {
-        t.mmsi: t.name or str(t.mmsi) for t in scenario.targets
-    }
-    t0 = rows[0].t_unix_s if rows else scenario.start_unix_s
+    """Once a second of the truth: ``/map/geojson`` and ``/scene``; ``/map/path`` once."""
+    plan = _Plan(
+        frame=frame,
+        path_en=[(e, n) for n, e in scenario.own_ships[0].waypoints_m],
+        safe_m=scenario.colav.safe_passing.distance_m,
+        names={o.mmsi: o.name for o in scenario.own_ships}
+        | {t.mmsi: t.name or str(t.mmsi) for t in scenario.targets},
+    )
     path_feature = {
         "type": "Feature",
         "properties": {"name": "planned path"},
         "geometry": {
             "type": "LineString",
-            "coordinates": [list(reversed(frame.to_geodetic(n, e))) for e, n in path_en],
+            "coordinates": [list(reversed(frame.to_geodetic(n, e))) for e, n in plan.path_en],
         },
     }
+    t0 = rows[0].t_unix_s if rows else scenario.start_unix_s
     out.add("/map/path", "GeoJSON", t0, {"geojson": json.dumps(path_feature)})
     by_time: dict[float, list[Row]] = {}
     for r in rows:
@@ -468,28 +387,12 @@ def _plan_view(
         if t + 1e-6 < next_t:
             continue
         next_t = t + SCENE_PERIOD_S
-        features, entities = (
-            [],
-            [entity(t, "path", lines=[line(path_en, LineType.LINE_STRIP, PATH_COLOUR)])],
-        )
+        features: list[dict] = []
+        entities = [entity(t, "path", lines=[line(plan.path_en, LineType.LINE_STRIP, PATH_COLOUR)])]
         for r in group:
-            own_ship = r.role == "own"
-            hull = hull_en(r)
-            ring = ring_en(r.east_m, r.north_m, safe_m) if own_ship else []
-            features.append(_polygon(hull, frame, {"mmsi": r.mmsi, "name": names.get(r.mmsi, "")}))
-            if ring:
-                features.append(_polygon(ring, frame, {"name": f"safe distance {safe_m:.0f} m"}))
-            cube = {  # x along the hull: yaw_pose turns x to the heading
-                "pose": yaw_pose(r.east_m, r.north_m, r.heading_deg),
-                "size": vector(max(r.length_m, 8.0), max(r.beam_m, 3.0), HULL_HEIGHT_M),
-                "color": OWN_COLOUR if own_ship else TARGET_COLOUR,
-            }
-            label = text(r.east_m, r.north_m, names.get(r.mmsi, str(r.mmsi)))
-            entities.append(entity(t, f"vessel/{r.mmsi}", cubes=[cube], texts=[label]))
-            if ring:
-                entities.append(
-                    entity(t, "safe_ring", lines=[line(ring, LineType.LINE_LOOP, OWN_COLOUR)])
-                )
+            more_features, more_entities = _vessel_at(t, r, plan)
+            features += more_features
+            entities += more_entities
         picture, index = _latest(pictures, t, index)
         if picture is not None:
             entities += _track_entities(t, picture, frame)
