@@ -46,12 +46,18 @@ def add_nmea_out_argument(parser: argparse._ActionsContainer, what: str) -> None
     )
 
 
+def _loopback(host: str) -> bool:
+    return host == "localhost" or host.startswith("127.")
+
+
 class UdpNmeaSender:
     """Sends sentences to every address; never raises on a send."""
 
     def __init__(self, addresses: Sequence[tuple[str, int]]) -> None:
         self.addresses = list(addresses)
         self._socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        if all(_loopback(host) for host, _ in self.addresses):
+            self._socket.bind(("127.0.0.1", 0))  # else the sending port is open on every interface
         self.sent = 0
         self._failed: set[tuple[str, int]] = set()
 
