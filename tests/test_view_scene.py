@@ -236,12 +236,23 @@ def test_a_page_that_stops_reading_slows_neither_the_frames_nor_other_pages(serv
         with lock:
             scene.ais(AisReport(t_unix_s=T0 + k, mmsi=7, lat_deg=38.0 + k * 1e-5, lon_deg=121.0))
     seq = srv.publisher.frame.seq
-    time.sleep(1.0)
-    assert srv.publisher.frame.seq >= seq + 10  # 20 frames a second here, stuck page or not
+    for k in range(50):  # a second more of the run: a frame every 50 ms, stuck page or not
+        with lock:
+            scene.ais(AisReport(t_unix_s=T0 + 2000 + k, mmsi=7, lat_deg=38.0, lon_deg=121.0))
+        time.sleep(0.02)
+    assert srv.publisher.frame.seq >= seq + 10
     with urllib.request.urlopen(srv.url + "events", timeout=10) as r:
         line = r.readline()
         assert line.startswith(b"data: ")
         frame = json.loads(line[6:])
         assert frame["reset"] is True
-        assert len([ev for ev in frame["events"] if ev["k"] == "ais"]) == 2000
+        assert len([ev for ev in frame["events"] if ev["k"] == "ais"]) == 2050
     stuck.close()
+
+
+def test_nothing_new_nothing_sent(server):
+    """A paused replay or a run between samples: no frame, the pages rest."""
+    srv, _, _ = server
+    seq = srv.publisher.frame.seq
+    time.sleep(0.3)
+    assert srv.publisher.frame.seq == seq

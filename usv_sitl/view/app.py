@@ -2,12 +2,15 @@
 and what ``usv-sitl run --view`` starts beside the three processes.
 
 Listens on loopback unless given another address. Live, it declares a liveliness token once it
-serves, so that the launcher waits for it as for the processes (never a sleep).
+serves, so that the launcher waits for it as for the processes (never a sleep), and it lowers
+its own scheduling priority first (``NICE``, inherited by Zenoh's threads, which it starts
+after): on a busy machine the run comes before the watching.
 """
 
 from __future__ import annotations
 
 import logging
+import os
 import threading
 from pathlib import Path
 
@@ -22,6 +25,7 @@ from usv_wire.session import ZenohOptions
 log = logging.getLogger("usv-sitl.view")
 
 DEFAULT_HOST = "127.0.0.1"
+NICE = 10
 
 
 def _serve(server: ViewServer, publisher: Publisher, stop: StopFlag) -> None:
@@ -41,6 +45,7 @@ def _serve(server: ViewServer, publisher: Publisher, stop: StopFlag) -> None:
 
 def serve_live(options: ZenohOptions, host: str, port: int, title: str = "") -> int:
     stop = StopFlag()
+    os.nice(NICE)
     scene, lock = Scene(title=title or "live"), threading.Lock()
     with options.open() as session:
         feed = LiveFeed(session, scene, lock)

@@ -3,10 +3,12 @@
 Each key has a ring channel as its handler: Zenoh's own thread only puts the sample there and
 never waits (when the view falls behind, the oldest samples are dropped, which for the truth at
 10 Hz of sim time times the speedup is the decimation a browser needs anyway). One thread of
-ours takes the samples out, decodes them (a bad payload is counted and dropped by
-:class:`Codec`) and applies them to the scene under its lock. Of the truth it decodes only the
-latest sample of each vessel in each batch (every ``POLL_S`` of wall time): what the page
-draws, and plenty for trails of one point per 5 s of sim time, at a fraction of the work.
+ours takes the samples out every ``POLL_S`` of wall time, decodes them (a bad payload is
+counted and dropped by :class:`Codec`) and applies them to the scene under its lock. The truth
+ring is short (``TRUTH_RING``: the latest few steps of every vessel; Zenoh drops the rest
+before Python sees it) and of it only the latest sample of each vessel is decoded: what the
+page draws, and plenty for trails of one point per 5 s of sim time. AIS reports, pictures and
+decisions are every one taken.
 """
 
 from __future__ import annotations
@@ -28,7 +30,8 @@ log = logging.getLogger(__name__)
 
 KN = 1852.0 / 3600.0
 RING_SIZE = 4096
-POLL_S = 0.02
+TRUTH_RING = 256
+POLL_S = 0.05
 SPEEDUP_WINDOW_S = 5.0
 
 
@@ -94,7 +97,10 @@ class LiveFeed:
         ]
         self._subscribers = [
             (
-                session.declare_subscriber(key, zenoh.handlers.RingChannel(RING_SIZE)),
+                session.declare_subscriber(
+                    key,
+                    zenoh.handlers.RingChannel(TRUTH_RING if key == keys.TRUTH_ALL else RING_SIZE),
+                ),
                 apply,
                 key == keys.TRUTH_ALL,  # the latest of each key is enough
             )

@@ -63,6 +63,7 @@ class Publisher:
         self.period_s = period_s
         self._ready = threading.Condition()
         self.frame = Frame(0, b"{}")
+        self._events = -1
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name="view-frames", daemon=True)
 
@@ -75,7 +76,11 @@ class Publisher:
             if self.before_frame is not None:
                 self.before_frame(time.monotonic())
             snapshot = msgspec.json.encode(self.scene.snapshot())
+            events = len(self.scene.events)
         with self._ready:
+            if snapshot == self.frame.snapshot and events == self._events:
+                return  # nothing new (a paused replay, a run between samples): pages rest
+            self._events = events
             self.frame = Frame(self.frame.seq + 1, snapshot)
             self._ready.notify_all()
 

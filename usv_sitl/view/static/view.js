@@ -24,7 +24,6 @@ const page = {
   view: { n: 0, e: 0, scale: 0.1 }, // the map's centre (m) and pixels per metre
   fitted: false, // fitted to the path (or the user has zoomed or panned since)
   seeking: false,
-  lastBehaviour: null,
 };
 
 const $ = (id) => document.getElementById(id);
@@ -60,6 +59,18 @@ function fmtTime(seconds) {
 function fmtMetres(m) {
   if (m === null || m === undefined) return "-";
   return m >= 10000 ? `${(m / 1852).toFixed(1)} nm` : `${Math.round(m)} m`;
+}
+
+function setHtml(el, html) {
+  // the DOM is touched only where something changed: the page stays cheap to keep open
+  if (el.lastHtml !== html) {
+    el.innerHTML = html;
+    el.lastHtml = html;
+  }
+}
+
+function setText(el, text) {
+  if (el.textContent !== text) el.textContent = text;
 }
 
 function escapeText(text) {
@@ -182,7 +193,7 @@ function drawPath(s) {
       html += `<circle class="waypoint" cx="${x.toFixed(1)}" cy="${y.toFixed(1)}" r="4"/>`;
     }
   }
-  layers.path.innerHTML = html;
+  setHtml(layers.path, html);
 }
 
 function roleOf(s, mmsi) {
@@ -201,7 +212,7 @@ function placeWorld() {
 function drawRing(s) {
   const own = s.vessels.find((v) => v.role === "own");
   if (!own || !s.safe_m) {
-    layers.ring.innerHTML = "";
+    setHtml(layers.ring, "");
     return;
   }
   const [x, y] = toScreen(own.n, own.e);
@@ -213,7 +224,7 @@ function drawRing(s) {
     const [x2, y2] = toScreen(own.n + ahead * Math.cos(rad), own.e + ahead * Math.sin(rad));
     html += `<line class="prediction" stroke="${OWN_COLOUR}" x1="${x.toFixed(1)}" y1="${y.toFixed(1)}" x2="${x2.toFixed(1)}" y2="${y2.toFixed(1)}"/>`;
   }
-  layers.ring.innerHTML = html;
+  setHtml(layers.ring, html);
 }
 
 function ellipse(cov) {
@@ -254,8 +265,8 @@ function drawTracks(s) {
         `<text class="cpa-label" x="${(b[0] + 7).toFixed(1)}" y="${(b[1] - 6).toFixed(1)}">CPA ${fmtMetres(t.dcpa)} in ${fmtTime(t.tcpa)}</text></g>`;
     }
   }
-  layers.tracks.innerHTML = tracks;
-  layers.cpa.innerHTML = cpa;
+  setHtml(layers.tracks, tracks);
+  setHtml(layers.cpa, cpa);
 }
 
 function hullPath(lengthPx, beamPx) {
@@ -278,7 +289,7 @@ function drawVessels(s) {
       `<path fill="${colourOf(v.mmsi, v.role)}" d="${hullPath(length, beam)}"/></g>` +
       `<text class="vessel-label" x="${(x + 10).toFixed(1)}" y="${(y + 14).toFixed(1)}">${escapeText(v.name)}</text>`;
   }
-  layers.vessels.innerHTML = html;
+  setHtml(layers.vessels, html);
 }
 
 function drawScale() {
@@ -294,28 +305,27 @@ function drawScale() {
 
 function panel() {
   const s = page.snapshot;
-  $("title").textContent = s.title || "usv-sitl";
-  $("clock-time").textContent = `t = ${fmtTime(s.t_s)}` + (s.utc_s ? `  (${new Date(s.utc_s * 1000).toISOString().slice(11, 19)} UTC)` : "");
+  setText($("title"), s.title || "usv-sitl");
+  setText($("clock-time"), `t = ${fmtTime(s.t_s)}` + (s.utc_s ? `  (${new Date(s.utc_s * 1000).toISOString().slice(11, 19)} UTC)` : ""));
   const c = s.clock || {};
   const replay = c.kind === "replay";
   $("replay-controls").hidden = !replay;
   $("live-clock").hidden = replay;
   if (replay) replayControls(s, c);
-  else $("speedup").textContent = c.speedup ? `${c.speedup.toFixed(1)}x` : "-";
+  else setText($("speedup"), c.speedup ? `${c.speedup.toFixed(1)}x` : "-");
   const status = $("status");
-  status.textContent = replay ? (c.playing ? "replay: playing" : "replay: paused") : "live";
+  setText(status, replay ? (c.playing ? "replay: playing" : "replay: paused") : "live");
   status.className = "status live";
 
   const d = s.decision;
-  $("mode").textContent = s.mode ? `(${s.mode})` : "";
+  setText($("mode"), s.mode ? `(${s.mode})` : "");
   const behaviour = d ? d.behaviour : "-";
-  $("behaviour").textContent = behaviour;
-  $("reason").textContent = d ? d.reason : "";
-  $("rules").innerHTML = d ? d.rules.map((r) => `<span>rule ${escapeText(r)}</span>`).join("") : "";
-  $("command").textContent = d
+  setText($("behaviour"), behaviour);
+  setText($("reason"), d ? d.reason : "");
+  setHtml($("rules"), d ? d.rules.map((r) => `<span>rule ${escapeText(r)}</span>`).join("") : "");
+  setText($("command"), d
     ? `steering ${d.heading_cmd.toFixed(0)}\u00b0 at ${(d.speed_cmd * 1.9438).toFixed(1)} kn`
-    : "";
-  page.lastBehaviour = behaviour;
+    : "");
 
   let rows = "";
   for (const t of s.tracks) {
@@ -324,13 +334,16 @@ function panel() {
       `<td>${escapeText(t.situation || (t.risky ? "risk" : "-"))}</td><td>${fmtMetres(t.range)}</td>` +
       `<td>${fmtMetres(t.dcpa)}</td><td>${t.tcpa > 0 ? fmtTime(t.tcpa) : "past"}</td></tr>`;
   }
-  document.querySelector("#contacts tbody").innerHTML = rows;
+  setHtml(document.querySelector("#contacts tbody"), rows);
 
-  $("log").innerHTML = page.log
-    .slice(-LOG_LINES)
-    .reverse()
-    .map((e) => `<li>${fmtTime(e.t)} <b>${escapeText(e.behaviour)}</b> ${escapeText(e.reason)}</li>`)
-    .join("");
+  setHtml(
+    $("log"),
+    page.log
+      .slice(-LOG_LINES)
+      .reverse()
+      .map((e) => `<li>${fmtTime(e.t)} <b>${escapeText(e.behaviour)}</b> ${escapeText(e.reason)}</li>`)
+      .join(""),
+  );
 }
 
 function replayControls(s, c) {
@@ -343,7 +356,7 @@ function replayControls(s, c) {
   const seek = $("seek");
   seek.max = String(Math.ceil(c.end_s));
   if (!page.seeking) seek.value = String(Math.round(s.t_s || 0));
-  $("seek-end").textContent = `of ${fmtTime(c.end_s)}`;
+  setText($("seek-end"), `of ${fmtTime(c.end_s)}`);
 }
 
 function control(command) {
