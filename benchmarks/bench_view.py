@@ -22,7 +22,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 SCENARIO = "scenarios/head_on.toml"
 SPEEDUPS = (40.0, 400.0)
-RUNS = 3
+RUNS = 4
 STATUS = re.compile(r"^(\S+ \S+) usv-sitl INFO t=\s*(\d+) s", re.MULTILINE)
 FLAGS = [
     "--headless",

@@ -256,3 +256,14 @@ def test_nothing_new_nothing_sent(server):
     seq = srv.publisher.frame.seq
     time.sleep(0.3)
     assert srv.publisher.frame.seq == seq
+
+
+def test_a_page_gets_two_frames_a_second_unless_it_asks_for_another_rate():
+    from usv_sitl.view.server import _gap_s
+
+    assert _gap_s("/events") == pytest.approx(0.5)
+    assert _gap_s("/events?hz=5") == pytest.approx(0.2)
+    assert _gap_s("/events?hz=100") == pytest.approx(0.2)  # never faster than frames are built
+    assert _gap_s("/events?hz=0.1") == pytest.approx(5.0)
+    for bad in ("abc", "0", "-3", "nan"):
+        assert _gap_s(f"/events?hz={bad}") == pytest.approx(0.5), bad

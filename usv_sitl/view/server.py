@@ -7,8 +7,9 @@ snapshot with the events that page has not had yet. A slow page only delays its 
 and gets, when it is ready again, the newest snapshot and everything it missed: nothing queues
 up without bound, and nothing waits on a page.
 
-Routes: ``/`` the page, ``/static/...`` its files, ``/events`` the stream, ``/state`` one
-snapshot as JSON (for a script), ``POST /control`` the replay's play / pause / seek / rate.
+Routes: ``/`` the page (``/?hz=N``: N frames a second to it, default 2), ``/static/...`` its
+files, ``/events`` the stream, ``/state`` one snapshot as JSON (for a script), ``POST /control``
+the replay's play / pause / seek / rate.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from importlib import resources
 from typing import Any
+from urllib.parse import parse_qs, urlsplit
 
 import msgspec
 
@@ -31,7 +33,8 @@ from usv_sitl.view.scene import Scene
 
 log = logging.getLogger(__name__)
 
-FRAME_PERIOD_S = 0.2  # 5 frames a second: smooth enough for ships, light for the processes
+FRAME_PERIOD_S = 0.2  # frames built 5 times a second; each page gets PAGE_HZ of them
+PAGE_HZ = 2.0
 KEEPALIVE_S = 10.0
 STATIC_TYPES = {
     ".html": "text/html; charset=utf-8",
@@ -198,9 +201,12 @@ class Handler(BaseHTTPRequestHandler):
         self.end_headers()
         self.close_connection = True
         publisher = self.server.publisher
-        seq, epoch, index = 0, -1, 0
+        gap_s = _gap_s(self.path)
+        seq, epoch, index, next_s = 0, -1, 0, 0.0
         try:
             while not self.server.stopping.is_set():
+                if self.server.stopping.wait(max(next_s - time.monotonic(), 0.0)):
+                    break
                 frame = publisher.wait_newer(seq, KEEPALIVE_S)
                 if frame.seq == seq:
                     self.wfile.write(b": keep-alive\n\n")
@@ -215,8 +221,25 @@ class Handler(BaseHTTPRequestHandler):
                 )
                 self.wfile.write(b"data: " + payload + b"\n\n")
                 self.wfile.flush()
+                next_s = time.monotonic() + gap_s
         except (BrokenPipeError, ConnectionResetError, TimeoutError):
             log.debug("page %s went away", self.address_string())
+
+
+def _gap_s(path: str) -> float:
+    """The least time between two frames to one page: ``PAGE_HZ`` a second unless the page asks
+    for another rate (``/events?hz=N``, 0.2 to the publisher's 5). A frame costs a headless
+    Chromium about 14 ms of a core whatever it shows (measured), and on a machine the run keeps
+    busy every core-second a page takes is one the run waits for: 2 a second is what a chart
+    plotter does (1) with room to spare, and keeps a page within a few per cent of a core."""
+    query = parse_qs(urlsplit(path).query)
+    try:
+        hz = float(query.get("hz", [str(PAGE_HZ)])[0])
+    except ValueError:
+        hz = PAGE_HZ
+    if not hz > 0.0:  # NaN or not positive
+        hz = PAGE_HZ
+    return 1.0 / min(max(hz, 0.2), 1.0 / FRAME_PERIOD_S)
 
 
 def control(replay: Replay, command: dict[str, Any], wall_s: float, lock: threading.Lock) -> None:

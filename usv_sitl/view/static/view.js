@@ -449,7 +449,9 @@ seek.addEventListener("change", () => {
 // -- the stream ----------------------------------------------------------------------------
 
 function connect() {
-  const source = new EventSource("events");
+  // "?hz=N" on the page's address: N frames a second (default 2, at most 5)
+  const hz = new URLSearchParams(window.location.search).get("hz");
+  const source = new EventSource(hz ? `events?hz=${encodeURIComponent(hz)}` : "events");
   source.onmessage = (msg) => apply(JSON.parse(msg.data));
   source.onerror = () => {
     // EventSource reconnects by itself; say that the data is not coming in meanwhile
