@@ -318,7 +318,7 @@ def test_nmea_feed_decoded_by_pyais_and_pynmea2_matches_the_truth(watch):
     rmc = [pynmea2.parse(ln) for ln in lines if ln.startswith("$GPRMC")]
     hdt = [pynmea2.parse(ln) for ln in lines if ln.startswith("$HEHDT")]
     assert len(rmc) == len(hdt) > 0.8 * own[-1]["t_s"]  # once a second of vehicle time
-    off_m, off_cog, off_heading = [], [], []
+    off_m, off_kn, off_cog, off_heading = [], [], [], []
     for fix, heading in zip(rmc, hdt, strict=True):
         assert fix.status == "A"
         t = fix.datetime.timestamp() - START_UNIX_S
@@ -326,13 +326,17 @@ def test_nmea_feed_decoded_by_pyais_and_pynmea2_matches_the_truth(watch):
             continue
         n, e = frame.to_local(fix.latitude, fix.longitude)
         off_m.append(math.hypot(_at(own, t, "north_m") - n, _at(own, t, "east_m") - e))
-        assert fix.spd_over_grnd == pytest.approx(_at(own, t, "sog_m_s") / KN, abs=0.6)
+        off_kn.append(abs(fix.spd_over_grnd - _at(own, t, "sog_m_s") / KN))
         if _at(own, t, "sog_m_s") > 1.0:
             off_cog.append(_angle_off(fix.true_course, _at(own, t, "cog_deg")))
         off_heading.append(_angle_off(float(heading.heading), _at(own, t, "heading_deg")))
-    # the fix is the vehicle's telemetry at the autopilot's tick: a fraction of a second old
-    off_m.sort(), off_cog.sort(), off_heading.sort()
+    # the fix is the vehicle's telemetry at the autopilot's tick, its parts (SYSTEM_TIME,
+    # GLOBAL_POSITION_INT, VFR_HUD) a fraction of a second of vehicle time old, up to a second
+    # on a loaded machine (the plant runs at most 1 s ahead of the autopilot): in a turn, when
+    # she also slows, that is metres, knots and degrees
+    off_m.sort(), off_kn.sort(), off_cog.sort(), off_heading.sort()
     assert off_m[len(off_m) // 2] < 1.5 and off_m[-1] < 8.0, off_m[-5:]
+    assert off_kn[len(off_kn) // 2] < 0.2 and off_kn[-1] < 2.0, off_kn[-5:]
     assert off_cog[len(off_cog) // 2] < 1.0 and off_cog[-1] < 10.0, off_cog[-5:]
     assert off_heading[len(off_heading) // 2] < 1.0 and off_heading[-1] < 10.0
     vdo = [m.decode() for m in IterMessages([ln.encode() for ln in lines if "VDO" in ln[:6]])]
