@@ -9,11 +9,12 @@ import logging
 import sys
 from pathlib import Path
 
-from usv_sitl import launcher
+from usv_sitl import attachments, launcher
 from usv_sitl.campaign import command
 from usv_sitl.falsify import command as falsify
 from usv_sitl.judge import standard
 from usv_sitl.processes import ProcessDied
+from usv_sitl.view import command as view_command
 from usv_wire.process import configure_logging
 from usv_wire.scenario import Judge, ScenarioError, load
 
@@ -29,6 +30,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--out", type=Path, help="run folder (default runs/<name>-<mode>)")
     p.add_argument("--mode", choices=command.MODES)
     p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
+    attachments.add_arguments(p)
     command.add_parsers(sub)
     falsify.add_parser(sub)
     for name in ("score", "report"):
@@ -38,6 +40,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--standard", action="store_true", required=True)
     p.add_argument("--scenario", type=Path, help="its [judge] values instead of the defaults")
     p.add_argument("--json", action="store_true", help="as JSON")
+    view_command.add_parsers(sub)
     return parser.parse_args(argv)
 
 
@@ -99,6 +102,8 @@ def _print_summary(folder: Path, summary: dict) -> None:
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     configure_logging(args.log_level)
+    if args.command in view_command.COMMANDS:
+        return view_command.main(args)
     if args.command == "judge":
         try:
             return _standard(args)
@@ -129,7 +134,8 @@ def main(argv: list[str] | None = None) -> int:
         log.error("--speedup: must be positive")
         return 2
     try:
-        outcome = launcher.run(scenario, args.scenario, out, args.speedup, mode)
+        extras = attachments.from_args(args)
+        outcome = launcher.run(scenario, args.scenario, out, args.speedup, mode, extras)
     except (ProcessDied, TimeoutError) as exc:
         log.error("run failed: %s", exc)
         return 1
@@ -140,6 +146,8 @@ def main(argv: list[str] | None = None) -> int:
             {"arrived": outcome.arrived, "sim_s": outcome.sim_s, "wall_s": round(outcome.wall_s, 1)}
         )
     )
+    if extras.mcap is not None:
+        return view_command.export(out, extras.mcap)
     return 0
 
 
