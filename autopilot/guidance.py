@@ -21,7 +21,10 @@ next leg's S-curve starts before the corner once the turn's mid point is within
 ``max(WP_RADIUS, TURN_RADIUS)`` of it and its lateral acceleration is within the limit. Passing
 the waypoint along-track always switches (the lead only brings that line forward), so a waypoint
 missed while avoiding a ship is not chased back; nor is a leg: more than a lookahead off it, a
-later leg that lies nearer is rejoined instead.
+later leg that lies nearer is rejoined instead. And far off the path the LOS angle is held to
+``rejoin_rad`` (45 deg by default), or straight at the waypoint if that is steeper: from 3 km
+off, a 400 m lookahead would steer 82 deg across to the track, square across the water just
+left behind, where a navigator resumes the passage towards the next waypoint.
 
 The last waypoint is a place to arrive at: no lead, and ``finished`` only inside the circle of
 acceptance (a few metres, like ArduPilot's 2 m ``WP_RADIUS``; a 50 m circle would also switch
@@ -96,6 +99,7 @@ class LosGuidance:
         turn_rate_rad_s: float = math.radians(15.0),
         lag_s: float = 4.5,
         decel_m_s2: float = 0.2,
+        rejoin_rad: float = math.pi / 2.0,
     ) -> None:
         if len(waypoints) < 2:
             raise ValueError("a path needs at least two waypoints")
@@ -106,6 +110,7 @@ class LosGuidance:
         self.acceptance_m = acceptance_m
         self.speed_m_s = speed_m_s
         self.decel_m_s2 = decel_m_s2
+        self.rejoin_rad = rejoin_rad
         lengths = [math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in pairwise(waypoints)]
         courses = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in pairwise(waypoints)]
         speed = speed_m_s or 0.0
@@ -134,6 +139,7 @@ class LosGuidance:
             turn_rate_rad_s=math.radians(colav.turn_rate_deg_s),
             lag_s=colav.steering_lag_s,
             decel_m_s2=colav.arrival_decel_m_s2,
+            rejoin_rad=math.radians(colav.rejoin_deg),
         )
 
     def _geometry(self, ne: tuple[float, float]) -> tuple[float, float, float, float]:
@@ -161,8 +167,21 @@ class LosGuidance:
         lookahead = self.lookahead_m
         if self.target == len(self.waypoints) - 1:
             lookahead = min(lookahead, max(length - along, 0.0))  # at most the path's end
-        course = wrap_2pi(alpha + math.atan2(-cross, lookahead))
+        course = wrap_2pi(alpha + self._intercept(ne, alpha, cross, lookahead))
         return LosOutput(course, cross, along, self.target, self.finished, self._limit(ne))
+
+    def _intercept(
+        self, ne: tuple[float, float], alpha: float, cross: float, lookahead: float
+    ) -> float:
+        """The LOS angle to the path, ``atan(-e / lookahead)``; far off it, at most
+        ``rejoin_rad``, or straight at the waypoint where that is steeper (so that it is still
+        reached)."""
+        angle = math.atan2(-cross, lookahead)
+        if abs(angle) <= self.rejoin_rad:
+            return angle
+        n1, e1 = self.waypoints[self.target]
+        to_waypoint = abs(wrap_pi(math.atan2(e1 - ne[1], n1 - ne[0]) - alpha))
+        return math.copysign(min(abs(angle), max(self.rejoin_rad, to_waypoint)), angle)
 
     def _rejoin(self, ne: tuple[float, float]) -> None:
         """More than a lookahead off the present leg (an avoidance took the vessel there), a

@@ -86,6 +86,24 @@ def test_far_off_the_path_a_nearer_later_leg_is_rejoined():
     assert los.update((500.0, 300.0)).segment == 1  # 300 m off the first leg, 200 m off the third
 
 
+def test_far_off_the_path_it_steers_back_at_the_rejoin_angle_or_at_the_waypoint():
+    """3 km east of a northbound leg to (7000, 0), where an avoidance took the USV: a 400 m
+    lookahead alone would steer atan(3000 / 400) = 82.4 deg across to the track (277.6); the
+    rejoin angle keeps it to 45 deg (315). Abeam of the waypoint's last 500 m the waypoint
+    itself is steeper than that, atan(3000 / 500) = 80.5 deg: straight at it (279.5), so that
+    it is still reached. Near the path the rejoin angle changes nothing."""
+    path = [(0.0, 0.0), (7000.0, 0.0)]
+    colav = Colav()
+    assert colav.rejoin_deg == 45.0
+    bare = LosGuidance(path, 400.0, 3.0, speed_m_s=5.0)
+    assert math.degrees(bare.update((4000.0, 3000.0)).course_rad) == pytest.approx(277.6, abs=0.1)
+    los = LosGuidance.for_colav(path, colav, 5.0)
+    assert math.degrees(los.update((4000.0, 3000.0)).course_rad) == pytest.approx(315.0)
+    assert math.degrees(los.update((6500.0, 3000.0)).course_rad) == pytest.approx(279.5, abs=0.1)
+    near = math.degrees(los.update((6000.0, 200.0)).course_rad)
+    assert near == pytest.approx(360.0 - math.degrees(math.atan2(200.0, 400.0)))
+
+
 def test_final_approach_speed_limit_by_hand():
     # sqrt(2 a d): 0.2 m/s^2 over 10 m is 2.0 m/s; over 39 m 3.95 m/s
     assert arrival_speed_limit_m_s(10.0, 0.2) == pytest.approx(2.0)

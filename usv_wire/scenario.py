@@ -229,6 +229,11 @@ class Colav(_Table, frozen=True):
     #: brings the planned 5 m/s down over 62 m (eight boat lengths), well inside what the hull's
     #: drag and astern thrust give, and leaves 1.1 m/s at the 3 m radius.
     arrival_decel_m_s2: Positive = 0.2
+    #: Far off the path (where an avoidance took the vessel), the largest angle at which LOS
+    #: steers back to it, or straight at the waypoint where that is steeper: a fixed lookahead
+    #: alone comes back at ``atan(e / lookahead)``, 82 deg from 3 km off with 400 m, square
+    #: across the water just left; a navigator resumes the passage towards the next waypoint.
+    rejoin_deg: Annotated[float, msgspec.Meta(gt=0.0, le=90.0)] = 45.0
     risk: Risk = Risk()
     safe_passing: SafePassing = SafePassing()
     head_on: GiveWayRule = GiveWayRule()
