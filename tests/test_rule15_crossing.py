@@ -37,9 +37,8 @@ def test_the_manoeuvre_is_held_until_she_is_past_even_where_another_duty_pulls_b
     helm eased back to its stand-on course at t = 924 s, while she was still closing on the
     course held, because the course back was predicted to pass her clear; in a run with AIS
     tracks the prediction then moved and the USV turned out again: a zig-zag, and a stand-on
-    ship changing course twice. Rule 8(d): while the USV stands on for the overtaker, held
-    until she is past (on the course held, the range opening: her TCPA worked by hand from the
-    bench's straight lines); eased step by step as ever once the overtaker is gone."""
+    ship changing course twice. Rule 8(d): held until past and clear, never taken back by more
+    than the 2 deg hold tolerance while she is in hand, whatever pulls back."""
     run = simulate(
         [
             Ship(1, 7200.0, 7200.0, const(270.0), const(5.0)),
@@ -49,11 +48,11 @@ def test_the_manoeuvre_is_held_until_she_is_past_even_where_another_duty_pulls_b
     )
     made = run.first(lambda c: c.behaviour == "give-way-starboard")
     assert made is not None and turned(made[1]) >= 30.0
-    eased = run.first(lambda c: c.behaviour.startswith("give-way") and turned(c) < 20.0)
-    assert eased is not None and eased[0] > made[0]
-    t, north, east, heading = run.own[int(eased[0]) - 1]  # the last second on the course held
-    rn, re = 7200.0 - north, (7200.0 - 5.0 * t) - east  # the crosser, due west at 5 m/s
-    vn, ve = -5.0 * math.cos(math.radians(heading)), -5.0 - 5.0 * math.sin(math.radians(heading))
-    tcpa = -(rn * vn + re * ve) / (vn * vn + ve * ve)
-    standing_on = any(r.startswith("17") for r in eased[1].rules)  # for the overtaker, still
-    assert tcpa <= 1.0 or not standing_on, (eased[0], tcpa, eased[1].reason)
+    held = [turned(c) for t, c in run.commands if t >= made[0] and 1 in _in_hand(c)]
+    largest = max(held)
+    assert all(a >= turned(made[1]) - 2.0 for a in held), (turned(made[1]), min(held))
+    assert largest - min(held[held.index(largest) :]) <= 2.0  # never back from the largest
+
+
+def _in_hand(c) -> set[int]:
+    return {int(u.split()[-1]) for u in c.units if u.startswith("rule 15 ")}

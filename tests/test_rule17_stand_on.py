@@ -86,7 +86,7 @@ def test_a_course_left_to_give_way_to_another_ship_is_kept_until_the_ship_stood_
             Ship(1, 3600.0, -3600.0, const(90.0), const(5.0)),
             Ship(2, 3900.0, 3900.0, const(270.0), const(5.0)),
         ],
-        2000,
+        2300,  # back at 45 deg from 3 km off the path
     )
     made = run.first(lambda c: c.behaviour == "give-way-starboard")
     assert made is not None and turned(made[1]) >= 30.0

@@ -28,8 +28,6 @@ from usv_wire.scenario import Colav
 
 CLEAR_S = 10.0
 PAST_S = 30.0  # the CPA this far behind on the motion now before she counts as past
-EASE_RAD = math.radians(1.0)  # a smaller change than this of the alteration held is no easing
-SPEED_EASE_M_S = 0.05
 #: After a ship is past and clear, a new encounter with her begins only inside her safe
 #: distance for this long (hysteresis: the turn back to the path must not re-open it).
 RECLEAR_S = 120.0
@@ -41,15 +39,10 @@ KN = 1852.0 / 3600.0
 
 @dataclass
 class Encounter:
-    """One ship in hand. ``reference_rad`` is the own course when the risk arose (for a ship
-    stood on for, the course steadied on after giving way to another, :meth:`keep`): what "to
-    port", "the alteration" and "kept course" are measured from. What the own ship has done
-    about her so far: ``side`` (+1 starboard, -1 port, 0 not yet), ``made_s`` (when the
-    alteration first became substantial), the alteration and the speed she now holds
-    (``held_rad``, ``held_speed_m_s``) and when she last eased them (``eased_s``); a manoeuvre
-    holds, or goes further, and is eased only when the behaviour allows it. ``acting``: the
-    rule under which a stand-on ship has begun to act ("17(a)(ii)" or "17(b)"; empty while
-    she keeps her course), and she goes on acting until past and clear."""
+    """One ship in hand, as the book sees her: the situation she puts the own ship in, when the
+    risk arose and the own course and speed then (``reference_rad``: what "to port", "the
+    alteration" and "kept course" are measured from), and how her clearing goes. What the own
+    ship does about her is each behaviour's own to remember (``autopilot.helm.behaviours``)."""
 
     mmsi: int
     situation: Situation
@@ -57,54 +50,12 @@ class Encounter:
     reference_rad: float
     reference_speed_m_s: float
     provisional: bool
-    side: float = 0.0
-    made_s: float | None = None
-    held_rad: float = 0.0
-    held_speed_m_s: float = math.inf
-    eased_s: float = -math.inf
-    acting: str = ""
-    pass_side: float = 0.0  # an obstacle: +1 left to starboard, -1 to port, 0 not chosen yet
     clear_since_s: float | None = None
     slow_since_s: float | None = None
     notes: list[str] = field(default_factory=list)
 
     def alteration_rad(self, course_rad: float) -> float:
         return wrap_pi(course_rad - self.reference_rad)
-
-    def record(
-        self, t_s: float, course_rad: float, speed_m_s: float, min_alteration_rad: float
-    ) -> None:
-        """What the own ship now steers, as far as this encounter's manoeuvre goes."""
-        alteration = self.alteration_rad(course_rad)
-        if self.side == 0.0 and abs(alteration) >= min_alteration_rad - 1e-6:
-            self.side = math.copysign(1.0, alteration)
-            self.made_s = t_s
-        if self.side != 0.0:
-            made = self.side * alteration
-            if self.made_s == t_s:
-                self.held_rad = made
-            elif made < self.held_rad - EASE_RAD:
-                self.held_rad, self.eased_s = made, t_s
-            elif made > self.held_rad + EASE_RAD:  # gone further: held again from now
-                self.held_rad, self.made_s = made, t_s
-        if speed_m_s > self.held_speed_m_s + SPEED_EASE_M_S:
-            self.eased_s = t_s
-        self.held_speed_m_s = speed_m_s
-
-    def keep(self, course_rad: float, speed_m_s: float) -> None:
-        """A stand-on ship that had to leave the course she kept for this one (to keep out of
-        the way of another) keeps the course and speed she steers now: they are what this ship
-        has seen her steady on, and going back to the old ones would be a change of course."""
-        self.reference_rad, self.reference_speed_m_s = course_rad, speed_m_s
-        self.side, self.made_s, self.held_rad = 0.0, None, 0.0
-
-    def may_ease(self, t_s: float, hold_s: float, review_s: float) -> bool:
-        """Rule 8(b): a manoeuvre is held long enough to be seen, and eased step by step."""
-        return (
-            self.made_s is not None
-            and t_s - self.made_s >= hold_s
-            and t_s - self.eased_s >= review_s
-        )
 
 
 def passing_m(
@@ -171,6 +122,10 @@ class EncounterBook:
             e.notes.append(f"t={t_s:.0f} s: she has stopped: {e.situation.label} -> obstacle")
             e.situation = Situation.OBSTACLE
 
+    def passed(self, t_s: float, within_s: float) -> frozenset[int]:
+        """The ships past and clear within the last ``within_s``."""
+        return frozenset(m for m, t in self.cleared_s.items() if t_s - t < within_s)
+
     def recently_cleared(self, mmsi: int, t_s: float) -> bool:
         return t_s - self.cleared_s.get(mmsi, -math.inf) < RECLEAR_S
 
@@ -231,7 +186,10 @@ class EncounterBook:
         motion: Motion,
         planned_v: tuple[float, float],
         contacts: dict[int, Contact],
+        engaged: frozenset[int] = frozenset(),
     ) -> dict[int, Encounter]:
+        """``engaged``: the ships some behaviour has begun to act for (their situation is not
+        classified again when the own course settles)."""
         for mmsi in [m for m in self.active if m not in contacts]:
             del self.active[mmsi]  # out of range or track deleted
         if not self.active:
@@ -245,7 +203,7 @@ class EncounterBook:
                 continue
             if e.provisional and motion.settled:
                 e.provisional = False
-                if e.side == 0.0 and not e.acting:  # nothing done about her yet: look again
+                if mmsi not in engaged:  # nothing done about her yet: look again
                     if not self.risky(own_ne, motion.velocity, c):
                         del self.active[mmsi]  # no risk on the settled course after all
                         continue

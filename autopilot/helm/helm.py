@@ -7,6 +7,7 @@ is past and clear)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import deque
 
@@ -14,7 +15,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact, Motion, OwnState, Target, contact
 from autopilot.colregs.encounters import Encounter, EncounterBook
-from autopilot.colregs.situations import Role, Situation
+from autopilot.colregs.situations import Role
 from autopilot.geometry import wrap_pi
 from autopilot.guidance import LosGuidance, LosOutput
 from autopilot.helm.behaviours.base import Behaviour
@@ -23,7 +24,6 @@ from autopilot.helm.behaviours.give_way import (
     HeadOn,
     KeepOutOfTheWay,
     Overtaking,
-    rule_table,
 )
 from autopilot.helm.behaviours.obstacle import PassObstacle
 from autopilot.helm.behaviours.path import FollowPath
@@ -32,29 +32,33 @@ from autopilot.helm.behaviours.stand_on import StandOn
 from autopilot.helm.command import Command
 from autopilot.helm.opinion import (
     ALL_RULES,
-    CONFLICTING_DUTIES,
     LAST_RESORT,
     LEVEL_NAMES,
+    Choice,
+    Flag,
     HelmContext,
     Opinion,
+    Picture,
 )
-from autopilot.helm.space import Space, passing_side, predict
+from autopilot.helm.space import Space, predict
 from usv_wire.scenario import Colav
 
 SWITCH_COST = 0.15  # a new choice must be this much cheaper than holding the last one
+WAY_BACK_S = 900.0  # a ship past and clear this recently is one the way back must mind
 SETTLE_WINDOW_S = 10.0
 COG_HEADING_LIMIT_RAD = math.radians(20.0)
 
 
-def default_behaviours() -> list[Behaviour]:
+def default_behaviours(colav: Colav) -> list[Behaviour]:
+    """One unit per rule or kind of duty, each built with its own table."""
     return [
         FollowPath(),
         SafePassing(),
-        HeadOn(),
-        CrossingGiveWay(),
-        Overtaking(),
-        KeepOutOfTheWay(),
-        StandOn(),
+        HeadOn(colav.head_on),
+        CrossingGiveWay(colav.crossing),
+        Overtaking(colav.overtaking),
+        KeepOutOfTheWay(colav.keep_out_of_the_way),
+        StandOn(colav.stand_on),
         PassObstacle(),
     ]
 
@@ -73,7 +77,7 @@ class Helm:
         self.speed = planned_speed_m_s
         self.guidance = LosGuidance.for_colav(path_ne, colav, planned_speed_m_s)
         self.book = EncounterBook(colav)
-        self.behaviours = behaviours if behaviours is not None else default_behaviours()
+        self.behaviours = behaviours if behaviours is not None else default_behaviours(colav)
         self._headings: deque[tuple[float, float]] = deque()
         self._previous: tuple[float, float] | None = None
         self._manoeuvred = False
@@ -143,10 +147,26 @@ class Helm:
             )
         contacts = self.contacts(own, motion, targets)
         planned_v = (self.speed * math.cos(los.course_rad), self.speed * math.sin(los.course_rad))
-        encounters = self.book.update(own.t_s, own.ne, motion, planned_v, contacts)
+        engaged = frozenset(m for b in self.behaviours for m in b.engaged())
+        encounters = self.book.update(own.t_s, own.ne, motion, planned_v, contacts, engaged)
         if not contacts and not encounters:
             return self.along_the_path(los)
-        ctx = self.context(own, motion, los, contacts, encounters)
+        picture = Picture(
+            t_s=own.t_s,
+            own=own,
+            motion=motion,
+            planned_speed_m_s=self.speed,
+            los=los,
+            contacts=contacts,
+            encounters=encounters,
+            colav=self.c,
+            flags=frozenset(),
+            engaged=engaged,
+            passed=self.book.passed(own.t_s, WAY_BACK_S),
+        )
+        flags = frozenset(f for b in self.behaviours for f in b.flags(picture))
+        picture = dataclasses.replace(picture, flags=flags)
+        ctx = self.context(picture)
         opinions = [o for b in self.behaviours for o in b.opinions(ctx)]
         level, allowed = self.admissible(ctx, opinions)
         cost = np.zeros(len(ctx.space))
@@ -156,19 +176,14 @@ class Helm:
         if level == LAST_RESORT:
             worst = np.min([p.passing_m for p in ctx.predictions.values()], axis=0)
             cost = -worst
-        choice = self.choose(ctx, cost, allowed)
-        course, speed = float(ctx.space.course_rad[choice]), float(ctx.space.speed_m_s[choice])
-        for e in encounters.values():
-            e.record(own.t_s, course, speed, math.radians(self.min_alteration_deg(e)))
-            if level >= CONFLICTING_DUTIES and e.situation.role is Role.STAND_ON and not e.acting:
-                # left for another ship's sake (or, below, in a departure): what she steers now
-                # is what this ship sees, and the course to keep from here
-                e.keep(course, speed)
-            c = contacts.get(e.mmsi)
-            if e.situation is Situation.OBSTACLE and e.pass_side == 0.0 and c is not None:
-                e.pass_side = float(passing_side(ctx.space, c)[choice])
-        self._previous = (course, speed)
-        return self.command(ctx, choice, level, opinions)
+        index = self.choose(ctx, cost, allowed)
+        choice = Choice(
+            index, float(ctx.space.course_rad[index]), float(ctx.space.speed_m_s[index]), level
+        )
+        for b in self.behaviours:
+            b.observe(ctx, choice)
+        self._previous = (choice.course_rad, choice.speed_m_s)
+        return self.command(ctx, choice, opinions)
 
     def along_the_path(self, los: LosOutput) -> Command:
         """With no ship in range, what the behaviours would choose, without asking them: only
@@ -190,28 +205,18 @@ class Helm:
             units=("path", "safe passing"),
         )
 
-    def context(
-        self,
-        own: OwnState,
-        motion: Motion,
-        los: LosOutput,
-        contacts: dict[int, Contact],
-        encounters: dict[int, Encounter],
-    ) -> HelmContext:
-        limit = los.speed_limit_m_s
-        path_speed = self.speed if limit is None else min(self.speed, limit)
-        # the path's course, the present heading, and the motion the encounters were judged on
-        # (so that holding on, which brings no ship not in hand into risk, is always there)
+    def context(self, picture: Picture) -> HelmContext:
+        los, own, motion = picture.los, picture.own, picture.motion
+        path_speed = picture.path_speed_m_s
+        # the path's course, the present heading, the motion the encounters were judged on (so
+        # that holding on, which brings no ship not in hand into risk, is always there), and
+        # what the behaviours offer (the courses they keep)
         extra = [
             (los.course_rad, path_speed),
             (own.heading_rad, path_speed),
             (motion.course_rad, motion.speed_m_s),
         ]
-        extra += [
-            (e.reference_rad, e.reference_speed_m_s)
-            for e in encounters.values()
-            if e.situation.role is Role.STAND_ON
-        ]
+        extra += [c for b in self.behaviours for c in b.candidates(picture)]
         if self._previous is not None:
             extra.append(self._previous)
         space = Space.around(
@@ -224,10 +229,9 @@ class Helm:
             self.c.risk.widen_by_sigma,
             self.c.risk.own_drift_m_s,
         )
+        contacts = picture.contacts
         predictions = dict(zip(contacts, predict(space, list(contacts.values())), strict=True))
-        return HelmContext(
-            own.t_s, own, motion, self.speed, los, space, contacts, predictions, encounters, self.c
-        )
+        return HelmContext.of(picture, space, predictions)
 
     @staticmethod
     def admissible(ctx: HelmContext, opinions: list[Opinion]) -> tuple[int, np.ndarray]:
@@ -255,17 +259,15 @@ class Helm:
                 return held
         return best
 
-    def min_alteration_deg(self, e: Encounter) -> float:
-        table = rule_table(self.c, e.situation)
-        return table.min_alteration_deg if table else self.c.stand_on.min_alteration_deg
-
     # -- what the helm says -------------------------------------------------------------------
 
-    def command(
-        self, ctx: HelmContext, choice: int, level: int, opinions: list[Opinion]
-    ) -> Command:
-        course = float(ctx.space.course_rad[choice])
-        speed = float(ctx.space.speed_m_s[choice])
+    def command(self, ctx: HelmContext, chosen: Choice, opinions: list[Opinion]) -> Command:
+        course, speed, level, choice = (
+            chosen.course_rad,
+            chosen.speed_m_s,
+            chosen.level,
+            chosen.index,
+        )
         encounters = ctx.encounters
         if not encounters:
             back = self._manoeuvred
@@ -283,8 +285,7 @@ class Helm:
             )
         self._manoeuvred = True
         roles = {e.situation.role for e in encounters.values()}
-        acting = any(e.acting for e in encounters.values())
-        if acting:
+        if ctx.flagged(Flag.ACTING_FOR):
             behaviour = "stand-on-act"
         elif Role.GIVE_WAY in roles:
             behaviour = "give-way"

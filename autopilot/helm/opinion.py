@@ -10,13 +10,13 @@ holding of a manoeuvre, and allows stopping; level 3 keeps only the largest pass
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import enum
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from autopilot.colregs.contact import Contact, Motion, OwnState
 from autopilot.colregs.encounters import Encounter
-from autopilot.colregs.situations import Role
 from autopilot.guidance import LosOutput
 from autopilot.helm.space import Prediction, Space
 from usv_wire.scenario import Colav
@@ -48,27 +48,66 @@ class Opinion:
         return self.veto is not None and self.applies_from <= level < self.relax
 
 
+class Flag(enum.Enum):
+    """What a behaviour tells the others through the helm about a ship (as MOOS-IvP behaviours
+    post to the MOOSDB): the helm gathers every behaviour's flags before it asks for
+    opinions."""
+
+    KEEPING_FOR = "keeping her course and speed for this ship (rule 17(a)(i))"
+    ACTING_FOR = "acting as the stand-on ship for this ship (rule 17(a)(ii) or 17(b))"
+
+
+Post = tuple[Flag, int]  # a flag and the ship it is about
+
+
 @dataclass(frozen=True)
-class HelmContext:
+class Picture:
+    """What the helm sees this tick, before any candidate is weighed."""
+
     t_s: float
     own: OwnState
     motion: Motion
     planned_speed_m_s: float
     los: LosOutput
-    space: Space
     contacts: dict[int, Contact]
-    predictions: dict[int, Prediction]
     encounters: dict[int, Encounter]
     colav: Colav
+    flags: frozenset[Post]
+    engaged: frozenset[int]  # the ships some behaviour has begun to act for
+    passed: frozenset[int]  # the ships past and clear not long ago (the way back is near them)
 
     @property
     def standing_on(self) -> bool:
         """Does the own ship keep her course and speed for some ship (rule 17(a)(i))?"""
-        return any(
-            e.situation.role is Role.STAND_ON and not e.acting for e in self.encounters.values()
-        )
+        return any(f is Flag.KEEPING_FOR for f, _ in self.flags)
+
+    def flagged(self, flag: Flag, mmsi: int | None = None) -> bool:
+        return any(f is flag and (mmsi is None or m == mmsi) for f, m in self.flags)
 
     @property
     def path_speed_m_s(self) -> float:
         limit = self.los.speed_limit_m_s
         return self.planned_speed_m_s if limit is None else min(self.planned_speed_m_s, limit)
+
+
+@dataclass(frozen=True)
+class HelmContext(Picture):
+    """The picture and the decision space with what each candidate does about each contact."""
+
+    space: Space
+    predictions: dict[int, Prediction]
+
+    @classmethod
+    def of(cls, p: Picture, space: Space, predictions: dict[int, Prediction]) -> HelmContext:
+        seen = {f.name: getattr(p, f.name) for f in fields(Picture)}
+        return cls(**seen, space=space, predictions=predictions)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """What the helm chose: the candidate, and at which level of the rules."""
+
+    index: int
+    course_rad: float
+    speed_m_s: float
+    level: int

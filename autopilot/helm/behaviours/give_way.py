@@ -1,25 +1,33 @@
-"""Keeping out of the way (rules 8, 16 and the rule of the situation), one class per rule:
+"""Keeping out of the way (rules 8, 16 and the rule of the situation), one class per rule, each
+built with its own table of ``[colav]``:
 
-* :class:`HeadOn` (rule 14): alter to starboard, so as to pass port to port; a speed reduction
-  alone does not do;
-* :class:`CrossingGiveWay` (rule 15): alter to starboard or slow down, and do not cross ahead;
-* :class:`Overtaking` (rule 13): either side, or slow down;
-* :class:`KeepOutOfTheWay` (rule 18): of a ship not under command, restricted, constrained by
-  her draught, fishing or sailing; either side or slow down, not across her bow.
+* :class:`HeadOn` (rule 14, ``[colav.head_on]``): alter to starboard, so as to pass port to
+  port; a speed reduction alone does not do;
+* :class:`CrossingGiveWay` (rule 15, ``[colav.crossing]``): alter to starboard or slow down, and
+  do not cross ahead;
+* :class:`Overtaking` (rule 13, ``[colav.overtaking]``): either side, or slow down;
+* :class:`KeepOutOfTheWay` (rule 18, ``[colav.keep_out_of_the_way]``): of a ship not under
+  command, restricted, constrained by her draught, fishing or sailing; either side or slow
+  down, not across her bow.
 
 Each vetoes, for its ships: an alteration to the wrong side of the course the own ship steered
 when the risk arose; while the risk on that course remains, any action short of substantial
 (``min_alteration_deg``, or ``speed_fraction`` of the planned speed where the rule allows a
-speed action); once a manoeuvre is made, taking it back before the ship is past and clear (by
-more than ``hold_tolerance_deg``, or speed back above what was taken off), unless eased step by
-step while she stays clear (and, while the own ship stands on for another, she is past);
-crossing her course line less than her safe distance ahead of her where the rule forbids
-crossing ahead. All bind at the levels of the rules themselves and are dropped only under
-rule 2(b)."""
+speed action); once the action is made, taking it back by more than ``hold_tolerance_deg`` (or
+the speed back above what was taken off) before the ship is past and clear: it is held, or
+goes further the same way, never eased and made again (rule 8(b): the other ship must be able
+to read it; rule 8(d)); crossing her course line less than her safe distance ahead of her
+where the rule forbids crossing ahead. All bind at the levels of the rules themselves and are
+dropped only under rule 2(b).
+
+Each remembers, per ship, what it has done about her (:class:`Manoeuvre`): nothing yet, or an
+action made to a side and held at the largest alteration (and lowest speed) so far."""
 
 from __future__ import annotations
 
+import enum
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -27,27 +35,39 @@ from autopilot.colregs.contact import Contact
 from autopilot.colregs.encounters import Encounter, passing_m, reclear_m
 from autopilot.colregs.situations import Situation
 from autopilot.geometry import velocity
-from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
-from usv_wire.scenario import Colav, GiveWayRule
+from autopilot.helm.behaviours.base import Quiet
+from autopilot.helm.opinion import DEPARTURE, Choice, HelmContext, Opinion, Picture
+from usv_wire.scenario import GiveWayRule
 
 SIDE_TOLERANCE_RAD = math.radians(2.0)
+SPEED_HOLD_FRACTION = 0.05  # of the planned speed: a speed reduction held within this
 
 
-#: Each rule's table in ``[colav]``.
-TABLES = {
-    Situation.HEAD_ON: "head_on",
-    Situation.CROSSING_GIVE_WAY: "crossing",
-    Situation.OVERTAKING: "overtaking",
-    Situation.KEEP_OUT_OF_THE_WAY: "keep_out_of_the_way",
-}
+class Stage(enum.Enum):
+    """A give-way behaviour's sub-mode for one ship."""
+
+    NOT_YET = "not yet acted"
+    HOLDING = "action made, held until past and clear"
 
 
-def rule_table(colav: Colav, situation: Situation) -> GiveWayRule | None:
-    name = TABLES.get(situation)
-    return getattr(colav, name) if name else None
+@dataclass
+class Manoeuvre:
+    """What the own ship has done about one ship: ``side`` (+1 starboard, -1 port, 0 no
+    alteration yet), when it became substantial, the largest alteration to that side so far
+    (rad), the lowest speed chosen, and whether that was a speed action (``slowed``)."""
+
+    side: float = 0.0
+    made_s: float | None = None
+    held_rad: float = 0.0
+    slowest_m_s: float = math.inf
+    slowed: bool = False
+
+    @property
+    def stage(self) -> Stage:
+        return Stage.HOLDING if self.side != 0.0 or self.slowed else Stage.NOT_YET
 
 
-class GiveWay:
+class GiveWay(Quiet):
     name = "give way"
     situation: Situation
     starboard_only: bool = False
@@ -57,17 +77,54 @@ class GiveWay:
     #: as rule 15 asks; a number of her safe distances, as good seamanship asks of rule 18)
     crossing_ahead_safes: float | None = None
 
-    def table(self, ctx: HelmContext) -> GiveWayRule:
-        table = rule_table(ctx.colav, self.situation)
-        assert table is not None
-        return table
+    def __init__(self, table: GiveWayRule) -> None:
+        self.table = table
+        self.manoeuvres: dict[int, Manoeuvre] = {}
 
-    def opinions(self, ctx: HelmContext) -> list[Opinion]:
+    def mine(self, ctx: Picture) -> list[Encounter]:
         return [
-            self._opinion(ctx, e)
+            e
             for e in ctx.encounters.values()
             if e.situation is self.situation and e.mmsi in ctx.contacts
         ]
+
+    def engaged(self) -> set[int]:
+        return {m for m, x in self.manoeuvres.items() if x.stage is Stage.HOLDING}
+
+    def opinions(self, ctx: HelmContext) -> list[Opinion]:
+        return [
+            self._opinion(ctx, e, self.manoeuvres.get(e.mmsi, Manoeuvre())) for e in self.mine(ctx)
+        ]
+
+    def observe(self, ctx: HelmContext, choice: Choice) -> None:
+        """What was chosen, as far as each of her manoeuvres goes; forget the ships past."""
+        mine = self.mine(ctx)
+        for mmsi in [m for m in self.manoeuvres if m not in ctx.encounters]:
+            del self.manoeuvres[mmsi]
+        minimum = math.radians(self.table.min_alteration_deg)
+        for e in mine:
+            m = self.manoeuvres.setdefault(e.mmsi, Manoeuvre())
+            alteration = e.alteration_rad(choice.course_rad)
+            if m.side == 0.0 and abs(alteration) >= minimum - 1e-6:
+                m.side, m.made_s, m.held_rad = (
+                    math.copysign(1.0, alteration),
+                    ctx.t_s,
+                    abs(alteration),
+                )
+            elif m.side != 0.0:
+                made = m.side * alteration
+                # held at the largest so far; under rule 2(b) the hold does not bind, and what
+                # was chosen then is what is held from there
+                m.held_rad = made if choice.level >= DEPARTURE else max(m.held_rad, made)
+            m.slowest_m_s = (
+                choice.speed_m_s
+                if choice.level >= DEPARTURE
+                else min(m.slowest_m_s, choice.speed_m_s)
+            )
+            planned = ctx.planned_speed_m_s
+            m.slowed = (
+                self.speed_counts and m.slowest_m_s <= self.table.speed_fraction * planned + 1e-6
+            )
 
     def still_at_risk(self, ctx: HelmContext, e: Encounter) -> bool:
         """Would the risk still be there on the course and speed steered when it arose? While
@@ -83,8 +140,8 @@ class GiveWay:
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
     def at_risk_again(self, ctx: HelmContext, e: Encounter) -> bool:
-        """Is there risk on the motion steered now (after the manoeuvre was made)? Inside
-        :func:`reclear_m`: below the distance an easing must keep, with room for hysteresis;
+        """Is there risk on the motion steered now (after the action was made)? Inside
+        :func:`reclear_m`: below the distance the passing must keep, with room for hysteresis;
         while the own ship stands on for another ship, the firm risk of
         :meth:`still_at_risk`."""
         c = ctx.contacts[e.mmsi]
@@ -95,47 +152,37 @@ class GiveWay:
         now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and passing < reclear_m(c, ctx.colav)
 
-    def _opinion(self, ctx: HelmContext, e: Encounter) -> Opinion:
-        t, s = self.table(ctx), ctx.space
+    def _opinion(self, ctx: HelmContext, e: Encounter, m: Manoeuvre) -> Opinion:
+        t, s = self.table, ctx.space
         alteration = s.alteration_rad(e.reference_rad)
         minimum, maximum = math.radians(t.min_alteration_deg), math.radians(t.max_alteration_deg)
         planned = ctx.planned_speed_m_s
         slow = s.speed_m_s <= t.speed_fraction * planned + 1e-6
         veto = np.abs(alteration) > maximum
         why = [f"rule {self.situation.rule} ({e.mmsi}, {self.situation.label})"]
-        side = 1.0 if self.starboard_only else e.side
+        side = 1.0 if self.starboard_only else m.side
         if side != 0.0:  # never to the wrong side, nor back across the course steered at first risk
             veto |= side * alteration < -SIDE_TOLERANCE_RAD
-        # once made, the manoeuvre is held, then eased step by step while she stays clear;
-        # while the own ship stands on for another ship, not before she is past (the range
-        # opening on the motion now): easing on a prediction that she would pass clear anyway
-        # swung the USV back to its stand-on course and out again when the tracks moved
-        past = not ctx.standing_on or ctx.contacts[e.mmsi].now.tcpa_s <= 0.0
-        clear = ctx.predictions[e.mmsi].passing_m >= max(
-            ctx.colav.safe_passing.ease_clear_m, e_safe(ctx, e)
-        )
-        may_ease = clear & (past and e.may_ease(ctx.t_s, t.hold_s, t.review_s))
-        if e.side != 0.0:
-            eased = e.side * alteration < e.held_rad - math.radians(t.hold_tolerance_deg)
-            veto |= eased & ~may_ease
-        if e.held_speed_m_s <= t.speed_fraction * planned + 1e-6:
-            veto |= (s.speed_m_s > e.held_speed_m_s + 0.05 * planned) & ~may_ease
-        if e.side == 0.0 and self.still_at_risk(ctx, e):
+        if m.side != 0.0:  # held: never taken back before she is past and clear
+            veto |= m.side * alteration < m.held_rad - math.radians(t.hold_tolerance_deg)
+        if m.slowed:
+            veto |= s.speed_m_s > m.slowest_m_s + SPEED_HOLD_FRACTION * planned
+        if m.side == 0.0 and self.still_at_risk(ctx, e):
             size = side * alteration if side != 0.0 else np.abs(alteration)
             enough = size >= minimum - 1e-6
             if self.speed_counts:
                 enough |= slow & (size >= -SIDE_TOLERANCE_RAD if side != 0.0 else True)
             veto |= ~enough
             why.append("a substantial action")
-        elif e.side != 0.0 and self.at_risk_again(ctx, e):
-            # the manoeuvre eased, or she changed: a new substantial action, from the course now
-            again = e.side * s.alteration_rad(ctx.motion.course_rad)
+        elif m.side != 0.0 and self.at_risk_again(ctx, e):
+            # she changed (or the passing narrowed): a further substantial action, the same way
+            again = m.side * s.alteration_rad(ctx.motion.course_rad)
             enough = again >= minimum - 1e-6
             if self.speed_counts:
                 enough |= slow & (again >= -SIDE_TOLERANCE_RAD)
             veto |= ~enough
-            why.append("at risk again: a new substantial action")
-        elif e.side != 0.0:
+            why.append("at risk again: a further substantial action")
+        elif m.side != 0.0:
             why.append("held until past and clear")
         if self.no_crossing_ahead:
             ahead = ctx.predictions[e.mmsi].crosses_ahead_m
@@ -153,7 +200,7 @@ class GiveWay:
         )
 
 
-def firm_risk(ctx: HelmContext, c: Contact, own_v: tuple[float, float]) -> bool:
+def firm_risk(ctx: Picture, c: Contact, own_v: tuple[float, float]) -> bool:
     """A risk beyond doubt: her passing inside her safe distance even at the far end of her
     track's uncertainty (widened, where the risk of rule 7 narrows), which is what a conflict
     of duties is to be made of. Acting for a ship only the uncertainty brought near, a stand-on
@@ -161,10 +208,6 @@ def firm_risk(ctx: HelmContext, c: Contact, own_v: tuple[float, float]) -> bool:
     r = ctx.colav.risk
     now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, -r.widen_by_sigma)
     return now.closing and passing < c.safe_m
-
-
-def e_safe(ctx: HelmContext, e: Encounter) -> float:
-    return ctx.contacts[e.mmsi].safe_m
 
 
 class HeadOn(GiveWay):

@@ -2,34 +2,52 @@
 distance (the safe-passing behaviour) and on one side: once the own ship has chosen to leave
 her to port or to starboard, candidates that would pass her on the other side within twice her
 safe distance are vetoed, so that the own ship does not weave across her as the cheapest way
-round changes from one tick to the next."""
+round changes from one tick to the next. The side chosen is this behaviour's to remember."""
 
 from __future__ import annotations
 
 from autopilot.colregs.situations import Situation
-from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
+from autopilot.helm.behaviours.base import Quiet
+from autopilot.helm.opinion import DEPARTURE, Choice, HelmContext, Opinion
 from autopilot.helm.space import passing_side
 
 
-class PassObstacle:
+class PassObstacle(Quiet):
     name = "obstacle"
+
+    def __init__(self) -> None:
+        self.sides: dict[int, float] = {}  # +1 she is left to starboard, -1 to port
+
+    def engaged(self) -> set[int]:
+        return set(self.sides)
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out = []
         for e in ctx.encounters.values():
             c = ctx.contacts.get(e.mmsi)
-            if e.situation is not Situation.OBSTACLE or c is None or e.pass_side == 0.0:
+            chosen = self.sides.get(e.mmsi)
+            if e.situation is not Situation.OBSTACLE or c is None or chosen is None:
                 continue
             side = passing_side(ctx.space, c)
             near = ctx.predictions[e.mmsi].passing_m < 2.0 * c.safe_m
-            where = "starboard" if e.pass_side > 0 else "port"
+            where = "starboard" if chosen > 0 else "port"
             out.append(
                 Opinion(
                     f"obstacle {e.mmsi}",
                     "8",
-                    veto=(side != e.pass_side) & near,
+                    veto=(side != chosen) & near,
                     relax=DEPARTURE,
                     why=f"obstacle {e.mmsi}: keep her to {where}",
                 )
             )
         return out
+
+    def observe(self, ctx: HelmContext, choice: Choice) -> None:
+        for mmsi in [m for m in self.sides if m not in ctx.encounters]:
+            del self.sides[mmsi]
+        for e in ctx.encounters.values():
+            c = ctx.contacts.get(e.mmsi)
+            if e.situation is Situation.OBSTACLE and e.mmsi not in self.sides and c is not None:
+                side = float(passing_side(ctx.space, c)[choice.index])
+                if side != 0.0:
+                    self.sides[e.mmsi] = side

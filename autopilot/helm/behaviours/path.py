@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.opinion import DEPARTURE, HelmContext, Opinion
 from autopilot.helm.space import wrap_pi_array
 
@@ -13,7 +14,7 @@ SPEED_WEIGHT = 1.5  # per planned speed lost
 TURN_WEIGHT = 0.15  # per 180 deg turned from the present heading
 
 
-class FollowPath:
+class FollowPath(Quiet):
     name = "path"
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:

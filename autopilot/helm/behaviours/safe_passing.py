@@ -17,14 +17,17 @@ from __future__ import annotations
 import numpy as np
 
 from autopilot.colregs.contact import Contact
-from autopilot.colregs.situations import Role
-from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, HelmContext, Opinion
+from autopilot.helm.behaviours.base import Quiet
+from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, Flag, HelmContext, Opinion
 from autopilot.helm.space import Prediction
 
 ROOM_WEIGHT = 1.0
+NEAR_SAFES = 8.0  # a ship not in hand within this many of her safe distances is near ...
+WAY_BACK_ROOM = 1.5  # ... and kept at this many risk distances as the own ship goes back ...
+AHEAD_SAFES = 4.0  # ... and her bow not crossed within this many of her safe distances
 
 
-class SafePassing:
+class SafePassing(Quiet):
     name = "safe passing"
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
@@ -46,7 +49,7 @@ class SafePassing:
                     )
                 )
                 continue
-            keeping = e.situation.role is Role.STAND_ON and not e.acting
+            keeping = ctx.flagged(Flag.KEEPING_FOR, mmsi)
             room = np.clip((max(comfort, c.safe_m) - p.passing_m) / max(comfort, c.safe_m), 0, 1)
             # while the own ship keeps her course for another ship, only a passing inside the
             # safe distance beyond doubt (even at the far end of the tracks' uncertainty) makes
@@ -68,14 +71,26 @@ class SafePassing:
 
     @staticmethod
     def _no_new_risk(ctx: HelmContext, c: Contact, p: Prediction, comfort: float) -> Opinion:
+        """A ship not in hand: no candidate brings her into risk. A ship lately past and clear
+        (the way back to the path): near her (within ``NEAR_SAFES`` of her safe distance), no
+        candidate closes her to less than ``WAY_BACK_ROOM`` of the risk distance, nor crosses
+        her course line ahead of her within ``AHEAD_SAFES`` of it (the way back is judged
+        before it is taken: not towards a ship still closing, not across the bow of one just
+        passed)."""
         closing = p.tcpa_s > 0.0
         risky = closing & (
             (p.risk_passing_m < max(comfort, c.safe_m)) | (c.range_m < ctx.colav.risk.inner_range_m)
         )
+        why = f"bring {c.mmsi} no closer than {comfort:.0f} m"
+        if c.mmsi in ctx.passed and c.range_m < NEAR_SAFES * c.safe_m:
+            risky |= closing & (p.risk_passing_m < WAY_BACK_ROOM * max(comfort, c.safe_m))
+            ahead = p.crosses_ahead_m
+            risky |= (ahead > -c.safe_m) & (ahead < AHEAD_SAFES * c.safe_m)
+            why += f", nor across her bow within {AHEAD_SAFES * c.safe_m:.0f} m"
         return Opinion(
             f"no new risk {c.mmsi}",
             "7",
             veto=risky,
             relax=CONFLICTING_DUTIES,
-            why=f"bring {c.mmsi} no closer than {comfort:.0f} m",
+            why=why,
         )

@@ -1,25 +1,43 @@
-"""The stand-on vessel (rule 17), for a ship crossing from port or overtaking the own ship.
+"""The stand-on vessel (rule 17, ``[colav.stand_on]``), for a ship crossing from port or
+overtaking the own ship.
 
-Keep course and speed (17(a)(i)): every candidate but the course and speed steered when the risk
-arose is vetoed, at the level of the rules; another ship's give-way duty may relax it (level 1,
-conflicting duties). Act (17(a)(ii)) once the give-way vessel has left it too late: within
-``act_tcpa_s`` of the CPA her passing distance is still under ``act_dcpa_m``; act at once
-(17(b)) inside ``extremis_dcpa_m`` within ``extremis_tcpa_s``, whatever she is doing. Once
-acting, the own ship goes on acting until the ship is past and clear: a substantial alteration
-(``min_alteration_deg``) or a speed reduction, held, never to port for a ship crossing from port
-(17(c))."""
+Keep course and speed (17(a)(i)): every candidate but the course and speed kept is vetoed, at
+the level of the rules; another ship's give-way duty may relax it (level 1, conflicting duties),
+and the course and speed then steered are the ones kept for her from there (what she has seen
+the own ship steady on: going back to the old ones would be a change of course). Act (17(a)(ii))
+once the give-way vessel has left it too late: within ``act_tcpa_s`` of the CPA her passing
+distance is still under ``act_dcpa_m``; act at once (17(b)) inside ``extremis_dcpa_m`` within
+``extremis_tcpa_s``, whatever she is doing. Once acting, the own ship goes on acting until the
+ship is past and clear: a substantial alteration (``min_alteration_deg``) or a speed reduction,
+held, never to port for a ship crossing from port (17(c)).
+
+Per ship it remembers its sub-mode (:class:`Mode`: keeping, or acting under 17(a)(ii) or 17(b)),
+the course and speed it keeps, and the action once made (side, largest alteration)."""
 
 from __future__ import annotations
 
+import enum
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from autopilot.colregs.encounters import Encounter, passing_m
 from autopilot.colregs.situations import Role, Situation
 from autopilot.geometry import velocity
-from autopilot.helm.opinion import CONFLICTING_DUTIES, DEPARTURE, HelmContext, Opinion
+from autopilot.helm.behaviours.base import Quiet
+from autopilot.helm.opinion import (
+    CONFLICTING_DUTIES,
+    DEPARTURE,
+    Choice,
+    Flag,
+    HelmContext,
+    Opinion,
+    Picture,
+    Post,
+)
 from autopilot.helm.space import wrap_pi_array
+from usv_wire.scenario import StandOn as StandOnTable
 
 KEEP_COURSE_RAD = math.radians(1.0)
 KEEP_SPEED_FRACTION = 0.05
@@ -27,49 +45,133 @@ SIDE_TOLERANCE_RAD = math.radians(2.0)
 HOLD_TOLERANCE_RAD = math.radians(2.0)
 
 
-class StandOn:
+class Mode(enum.Enum):
+    KEEPING = ""
+    ACTING_17A_II = "17(a)(ii)"
+    ACTING_17B = "17(b)"
+
+
+@dataclass
+class Stand:
+    """Her memory of one ship she stands on for."""
+
+    reference_rad: float
+    reference_speed_m_s: float
+    mode: Mode = Mode.KEEPING
+    side: float = 0.0
+    held_rad: float = 0.0
+    notes: list[str] = field(default_factory=list)
+
+    @classmethod
+    def of(cls, e: Encounter) -> Stand:
+        return cls(e.reference_rad, e.reference_speed_m_s)
+
+    def alteration(self, course: np.ndarray | float) -> np.ndarray:
+        return wrap_pi_array(np.asarray(course) - self.reference_rad)
+
+
+class StandOn(Quiet):
     name = "stand on"
+
+    def __init__(self, table: StandOnTable) -> None:
+        self.table = table
+        self.stands: dict[int, Stand] = {}
+
+    def mine(self, p: Picture) -> list[Encounter]:
+        return [
+            e
+            for e in p.encounters.values()
+            if e.situation.role is Role.STAND_ON and e.mmsi in p.contacts
+        ]
+
+    def stand(self, e: Encounter) -> Stand:
+        return self.stands.get(e.mmsi) or Stand.of(e)
+
+    def flags(self, picture: Picture) -> set[Post]:
+        """For each ship stood on for: kept for, or acted for (from this tick, if she must act
+        now)."""
+        out: set[Post] = set()
+        for e in self.mine(picture):
+            st = self.stand(e)
+            mode = st.mode if st.mode is not Mode.KEEPING else self.must_act(picture, e, st)[0]
+            out.add((Flag.KEEPING_FOR if mode is Mode.KEEPING else Flag.ACTING_FOR, e.mmsi))
+        return out
+
+    def engaged(self) -> set[int]:
+        return {m for m, st in self.stands.items() if st.mode is not Mode.KEEPING}
+
+    def candidates(self, picture: Picture) -> list[tuple[float, float]]:
+        """Holding on is always in the space: the course and speed kept for each ship."""
+        return [
+            (self.stand(e).reference_rad, self.stand(e).reference_speed_m_s)
+            for e in self.mine(picture)
+        ]
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out = []
-        for e in ctx.encounters.values():
-            if e.situation.role is not Role.STAND_ON or e.mmsi not in ctx.contacts:
-                continue
-            if not e.acting:
-                rule, reason = self.must_act(ctx, e)
-                if rule:
-                    e.acting = rule
-                    e.notes.append(f"t={ctx.t_s:.0f} s: {reason}")
-            out.append(self._acting(ctx, e) if e.acting else self._keeping(ctx, e))
+        for e in self.mine(ctx):
+            st = self.stand(e)
+            mode = st.mode
+            if mode is Mode.KEEPING:
+                mode = self.must_act(ctx, e, st)[0]
+            out.append(
+                self._keeping(ctx, e, st)
+                if mode is Mode.KEEPING
+                else self._acting(ctx, e, st, mode)
+            )
         return out
 
-    def must_act(self, ctx: HelmContext, e: Encounter) -> tuple[str, str]:
-        """The rule under which the own ship must act now, and why (empty if not yet)."""
-        st = ctx.colav.stand_on
+    def observe(self, ctx: HelmContext, choice: Choice) -> None:
+        for mmsi in [m for m in self.stands if m not in ctx.encounters]:
+            del self.stands[mmsi]
+        for e in self.mine(ctx):
+            st = self.stands.setdefault(e.mmsi, Stand.of(e))
+            if st.mode is Mode.KEEPING:
+                mode, reason = self.must_act(ctx, e, st)
+                if mode is not Mode.KEEPING:
+                    st.mode = mode
+                    st.notes.append(f"t={ctx.t_s:.0f} s: {reason}")
+                elif choice.level >= CONFLICTING_DUTIES:
+                    # left for another ship's sake (or, below, in a departure): what she steers
+                    # now is what this ship sees, and the course to keep from here
+                    st.reference_rad, st.reference_speed_m_s = choice.course_rad, choice.speed_m_s
+                    continue
+            if st.mode is not Mode.KEEPING:
+                alteration = float(st.alteration(choice.course_rad))
+                minimum = math.radians(self.table.min_alteration_deg)
+                if st.side == 0.0 and abs(alteration) >= minimum - 1e-6:
+                    st.side, st.held_rad = math.copysign(1.0, alteration), abs(alteration)
+                elif st.side != 0.0:
+                    made = st.side * alteration
+                    st.held_rad = made if choice.level >= DEPARTURE else max(st.held_rad, made)
+
+    def must_act(self, ctx: Picture, e: Encounter, st: Stand) -> tuple[Mode, str]:
+        """The rule under which the own ship must act now, and why (keeping if not yet)."""
+        t = self.table
         c = ctx.contacts[e.mmsi]
-        v = velocity(e.reference_rad, e.reference_speed_m_s)
+        v = velocity(st.reference_rad, st.reference_speed_m_s)
         r = ctx.colav.risk
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         if not now.closing:
-            return "", ""
-        if now.tcpa_s < st.extremis_tcpa_s and passing < st.extremis_dcpa_m:
-            return "17(b)", (
+            return Mode.KEEPING, ""
+        if now.tcpa_s < t.extremis_tcpa_s and passing < t.extremis_dcpa_m:
+            return Mode.ACTING_17B, (
                 f"rule 17(b): {e.mmsi} passing {passing:.0f} m in {now.tcpa_s:.0f} s: "
                 "collision cannot be avoided by her action alone"
             )
-        waited = ctx.t_s - e.started_s >= st.give_way_time_s
-        if waited and now.tcpa_s < st.act_tcpa_s and passing < st.act_dcpa_m:
-            return "17(a)(ii)", (
+        waited = ctx.t_s - e.started_s >= t.give_way_time_s
+        if waited and now.tcpa_s < t.act_tcpa_s and passing < t.act_dcpa_m:
+            return Mode.ACTING_17A_II, (
                 f"rule 17(a)(ii): {e.mmsi} still passing {passing:.0f} m in {now.tcpa_s:.0f} s: "
                 "she is not taking the action the rules require"
             )
-        return "", ""
+        return Mode.KEEPING, ""
 
-    def _keeping(self, ctx: HelmContext, e: Encounter) -> Opinion:
+    def _keeping(self, ctx: HelmContext, e: Encounter, st: Stand) -> Opinion:
         s = ctx.space
-        off_course = np.abs(wrap_pi_array(s.course_rad - e.reference_rad)) > KEEP_COURSE_RAD
-        off_speed = np.abs(s.speed_m_s - e.reference_speed_m_s) > KEEP_SPEED_FRACTION * max(
-            e.reference_speed_m_s, 0.5
+        off_course = np.abs(st.alteration(s.course_rad)) > KEEP_COURSE_RAD
+        off_speed = np.abs(s.speed_m_s - st.reference_speed_m_s) > KEEP_SPEED_FRACTION * max(
+            st.reference_speed_m_s, 0.5
         )
         return Opinion(
             f"rule 17 {e.mmsi}",
@@ -79,25 +181,23 @@ class StandOn:
             why=f"rule 17(a)(i) ({e.mmsi}, {e.situation.label}): keep course and speed",
         )
 
-    def _acting(self, ctx: HelmContext, e: Encounter) -> Opinion:
-        st, s = ctx.colav.stand_on, ctx.space
-        alteration = s.alteration_rad(e.reference_rad)
-        size = np.abs(alteration) if e.side == 0.0 else e.side * alteration
+    def _acting(self, ctx: HelmContext, e: Encounter, st: Stand, mode: Mode) -> Opinion:
+        t, s = self.table, ctx.space
+        alteration = st.alteration(s.course_rad)
+        size = np.abs(alteration) if st.side == 0.0 else st.side * alteration
         slow = s.speed_m_s <= 0.45 * ctx.planned_speed_m_s + 1e-6
-        veto = ~((size >= math.radians(st.min_alteration_deg) - 1e-6) | slow)
-        veto |= np.abs(alteration) > math.radians(st.max_alteration_deg)  # no round turns
+        veto = ~((size >= math.radians(t.min_alteration_deg) - 1e-6) | slow)
+        veto |= np.abs(alteration) > math.radians(t.max_alteration_deg)  # no round turns
         if e.situation is Situation.CROSSING_STAND_ON:  # 17(c)
             veto |= alteration < -SIDE_TOLERANCE_RAD
         passing = ctx.predictions[e.mmsi].passing_m
-        if e.side != 0.0:  # held, then eased step by step while she stays clear of risk
-            clear = passing >= max(ctx.colav.safe_passing.ease_clear_m, ctx.contacts[e.mmsi].safe_m)
-            may_ease = clear & e.may_ease(ctx.t_s, st.hold_s, st.review_s)
-            veto |= (e.side * alteration < e.held_rad - HOLD_TOLERANCE_RAD) & ~may_ease
-            veto |= e.side * alteration < -SIDE_TOLERANCE_RAD
+        if st.side != 0.0:  # held until past and clear, never back across
+            veto |= st.side * alteration < st.held_rad - HOLD_TOLERANCE_RAD
+            veto |= st.side * alteration < -SIDE_TOLERANCE_RAD
         room = np.clip(1.0 - passing / (2.0 * ctx.contacts[e.mmsi].safe_m), 0.0, 1.0)
         return Opinion(
             f"rule 17 {e.mmsi}",
-            e.acting,
+            mode.value,
             veto=veto,
             cost=2.0 * room,
             relax=DEPARTURE,
