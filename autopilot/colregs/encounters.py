@@ -159,9 +159,9 @@ class EncounterBook:
         planned_v: tuple[float, float],
     ) -> bool:
         """The range opening beyond her safe distance, and past: one ship abaft the other's beam
-        (overtaking: the own ship her safe distance ahead of her, however far abeam; being
-        overtaken: the overtaker forward of the own beam, or the range beyond twice the safe
-        distance);
+        (rule 13(d), finally past and clear: drawn apart beyond twice her safe distance, the own
+        ship overtaking her at least her safe distance ahead of her, or she overtaking the own
+        ship forward of the own beam or no longer gaining);
         and clear: the way back to the path (the planned motion) is no risk with her. Opening
         means the CPA ``PAST_S`` behind, not only just behind: a track's TCPA can be ten seconds
         out, and a USV that turned back towards a head-on ship's stern as soon as its track put
@@ -171,10 +171,12 @@ class EncounterBook:
         own_v = motion.velocity
         relative = math.hypot(c.velocity[0] - own_v[0], c.velocity[1] - own_v[1])
         opening = c.now.tcpa_s < -PAST_S and relative > OPENING_M_S and c.range_m > c.safe_m
-        if e.situation is Situation.OVERTAKING:  # 13(d): finally past, her safe distance ahead
-            past = c.range_m * math.cos(math.radians(c.beta_o_deg)) >= c.safe_m
-        elif e.situation is Situation.OVERTAKEN:
-            past = forward_of_beam(c.beta_t_deg) or c.range_m > 2.0 * c.safe_m
+        apart = c.range_m >= 2.0 * c.safe_m
+        if e.situation is Situation.OVERTAKING:  # 13(d): finally past: apart, and ahead of her
+            past = apart and c.range_m * math.cos(math.radians(c.beta_o_deg)) >= c.safe_m
+        elif e.situation is Situation.OVERTAKEN:  # she is apart, ahead, or no longer gaining
+            gaining = c.speed_m_s > motion.speed_m_s
+            past = apart and (forward_of_beam(c.beta_t_deg) or not gaining)
         else:
             past = not forward_of_beam(c.beta_t_deg) or not forward_of_beam(c.beta_o_deg)
         return opening and past
