@@ -62,6 +62,8 @@ class _Recorder:
         self.utc_s = scenario.start_unix_s
         self.decision: Decision | None = None
         self.finished = False
+        self.own = {o.mmsi for o in scenario.own_ships}
+        self.arrived: set[int] = set()
         self.lock = threading.Lock()  # Zenoh may call back from several threads
         self.tlog = open(folder / "telemetry.tlog", "wb")  # noqa: SIM115 - closed in close()
         self.mav = Transport(f"udpin:127.0.0.1:{tlog_port}", 255, 190)
@@ -96,7 +98,9 @@ class _Recorder:
             with self.lock:
                 self.writer.decision(decision)
             self.decision = decision
-            self.finished = self.finished or decision.behaviour == "finished"
+            if decision.behaviour == "finished":
+                self.arrived.add(decision.mmsi)
+            self.finished = self.own <= self.arrived  # every own ship at her last waypoint
 
     def _on_picture(self, sample: zenoh.Sample) -> None:
         picture = self.picture_codec.decode(sample.payload.to_bytes())
@@ -122,6 +126,11 @@ def _alive(session: zenoh.Session, key: str) -> Callable[[], bool]:
     return check
 
 
+def autopilot_name(mmsi: int, several: bool) -> str:
+    """An autopilot process's name (and log's): one per own ship."""
+    return f"usv-autopilot-{mmsi}" if several else "usv-autopilot"
+
+
 def run(
     scenario: Scenario,
     scenario_path: Path,
@@ -145,8 +154,10 @@ def run(
             indent=2,
         )
     )
-    mav_port, tlog_port = free_port(), free_udp_port()
-    own = scenario.own_ships[0]
+    owns = scenario.own_ships
+    ports = {o.mmsi: free_port() for o in owns}  # each own ship's vehicle link
+    tlog_port = free_udp_port()
+    several = len(owns) > 1
     py = sys.executable
     zen = ["--zenoh-config", str(config)]
     commands = {
@@ -158,8 +169,11 @@ def run(
             str(scenario_path),
             "--speedup",
             str(speedup),
-            "--mavlink",
-            f"tcpin:127.0.0.1:{mav_port}",
+            *(
+                a
+                for mmsi, port in ports.items()
+                for a in ("--mavlink", f"{f'{mmsi}=' if several else ''}tcpin:127.0.0.1:{port}")
+            ),
             "--mavlink",
             f"udpout:127.0.0.1:{tlog_port}",
             "--wait-for-companion",
@@ -176,28 +190,30 @@ def run(
             str(out / "ais.nmea"),
             *zen,
         ],
-        "usv-autopilot": [
-            py,
-            "-m",
-            "autopilot.cli",
-            "--vehicle",
-            f"tcp:127.0.0.1:{mav_port}",
-            "--mmsi",
-            str(own.mmsi),
-            "--scenario",
-            str(scenario_path),
-            *zen,
-            *(["--mode", mode] if mode else []),
-        ],
     }
     tokens = {
         "usv-plant": keys.alive("plant", scenario.name),
         "usv-ais": keys.alive("ais", "sim"),
-        "usv-autopilot": keys.alive("autopilot", str(own.mmsi)),
     }
+    for mmsi, port in ports.items():  # an autopilot per own ship, each on her own link
+        name = autopilot_name(mmsi, several)
+        commands[name] = [
+            py,
+            "-m",
+            "autopilot.cli",
+            "--vehicle",
+            f"tcp:127.0.0.1:{port}",
+            "--mmsi",
+            str(mmsi),
+            "--scenario",
+            str(scenario_path),
+            *zen,
+            *(["--mode", mode] if mode else []),
+            *attachments.nmea_args(),
+        ]
+        tokens[name] = keys.alive("autopilot", str(mmsi))
     commands["usv-plant"] += attachments.plant_args()
     commands["usv-ais"] += attachments.nmea_args()
-    commands["usv-autopilot"] += attachments.nmea_args()
     view_port = attachments.view_port or free_port()
     view_argv = attachments.view_command(py, config, view_port, scenario.name)
     log.info("zenoh hub %s (to watch: usv-sitl view --zenoh-connect %s)", hub, hub)
