@@ -142,11 +142,13 @@ def test_the_book_holds_a_situation_then_releases_it_past_and_clear():
     assert book.update(100.0, (0.0, 0.0), NORTH, planned, {7: swung})[7].situation is (
         Situation.HEAD_ON
     )
-    # past (abaft the beam), opening, beyond the safe distance, the path clear: 10 s, released
+    # past (abaft the beam), opening, beyond the safe distance, the path clear: a minute on end
+    # (CLEAR_S, a margin over the tracks' doubt), released
     astern = Target(7, est((-800.0, 600.0), 180.0, 5.0), None, 80.0)
     gone = contact(OWN, NORTH, astern, 500.0, 4.0, 100.0)
     assert 7 in book.update(200.0, (0.0, 0.0), NORTH, planned, {7: gone})
-    assert 7 not in book.update(211.0, (0.0, 0.0), NORTH, planned, {7: gone})
+    assert 7 in book.update(259.0, (0.0, 0.0), NORTH, planned, {7: gone})
+    assert 7 not in book.update(261.0, (0.0, 0.0), NORTH, planned, {7: gone})
 
 
 def test_a_ship_just_abeam_is_not_yet_past():
@@ -168,7 +170,7 @@ def test_a_ship_just_abeam_is_not_yet_past():
     well = abeam(-400.0)
     assert well.now.tcpa_s == pytest.approx(-40.0)
     assert 7 in book.update(140.0, (0.0, 0.0), NORTH, planned, {7: well})
-    assert 7 not in book.update(151.0, (0.0, 0.0), NORTH, planned, {7: well})
+    assert 7 not in book.update(201.0, (0.0, 0.0), NORTH, planned, {7: well})  # CLEAR_S on
 
 
 def test_a_situation_classified_on_an_unsettled_course_is_classified_again():

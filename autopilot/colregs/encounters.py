@@ -26,7 +26,7 @@ from autopilot.colregs.situations import Situation, classify, forward_of_beam
 from autopilot.geometry import wrap_pi
 from usv_wire.scenario import Colav
 
-CLEAR_S = 10.0
+CLEAR_S = 60.0  # past and clear this long on end (a margin over the tracks' doubt)
 PAST_S = 30.0  # the CPA this far behind on the motion now before she counts as past
 #: After a ship is past and clear, a new encounter with her begins only inside her safe
 #: distance for this long (hysteresis: the turn back to the path must not re-open it).

@@ -85,7 +85,15 @@ class StandOn(Quiet):
         ]
 
     def stand(self, e: Encounter) -> Stand:
-        return self.stands.get(e.mmsi) or Stand.of(e)
+        """Her memory of ``e``; a ship new to it is stood on for with the course and speed
+        already kept for another (the own ship keeps one course, not one per ship)."""
+        known = self.stands.get(e.mmsi)
+        if known is not None:
+            return known
+        kept = [st for st in self.stands.values() if st.mode is Mode.KEEPING]
+        if kept:
+            return Stand(kept[0].reference_rad, kept[0].reference_speed_m_s)
+        return Stand.of(e)
 
     def flags(self, picture: Picture) -> set[Post]:
         """For each ship stood on for: kept for, or acted for (from this tick, if she must act
@@ -125,7 +133,7 @@ class StandOn(Quiet):
         for mmsi in [m for m in self.stands if m not in ctx.encounters]:
             del self.stands[mmsi]
         for e in self.mine(ctx):
-            st = self.stands.setdefault(e.mmsi, Stand.of(e))
+            st = self.stands.setdefault(e.mmsi, self.stand(e))
             if st.mode is Mode.KEEPING:
                 mode, reason = self.must_act(ctx, e, st)
                 if mode is not Mode.KEEPING:
