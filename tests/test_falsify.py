@@ -17,7 +17,7 @@ from usv_sitl.sampling.placement import kind_of, place
 from usv_wire.scenario import parse
 
 #: encounters a few minutes off, so that each run is a few seconds
-QUICK = Distribution(time_to_collision_s=Band(150.0, 240.0), after_s=150.0)
+QUICK = Distribution(time_to_collision_s=Band(150.0, 240.0), past_s=60.0, after_s=150.0)
 
 
 def test_every_point_of_the_space_is_a_scenario_of_its_kinds():

@@ -10,6 +10,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Target
 from tests.helm_sim import Ship, alteration_deg, const, simulate, steps
+from usv_wire.scenario import Colav, Risk
 
 
 def turned(c) -> float:
@@ -65,7 +66,8 @@ def test_a_stand_on_ship_leaves_her_course_for_another_only_for_a_risk_beyond_do
     540 m off) is a 17(a)(i) violation; giving way to her once the risk is sure is not."""
     crosser = Ship(1, 3600.0, -3600.0, const(90.0), const(5.0))
     meeter = Uncertain(2, 8500.0, 0.0, const(180.0), const(5.0))
-    run = simulate([crosser, meeter], 300)
+    twelve = Colav(risk=Risk(tcpa_s=720.0, detection_range_m=9000.0))  # as worked above
+    run = simulate([crosser, meeter], 300, colav=twelve)
     turn = run.first(lambda c: abs(turned(c)) >= 1.0)
     assert turn is not None and turned(turn[1]) > 0.0, "gives way to the head-on ship"
     range_then = 8500.0 - 10.0 * turn[0]

@@ -132,9 +132,13 @@ class Risk(_Table, frozen=True):
     through its tracks. A little wider than the judge's close quarters (500 m) so that the
     autopilot acts on every risk the judge will find, whatever the AIS noise."""
 
-    detection_range_m: Positive = 8000.0
+    #: A little beyond the judge's window (12 km, 20 min: ``[judge]``), so that every ship the
+    #: judge will hold the own ship to is in hand before then, and her side rules weigh on every
+    #: early action (an overtaking answered by a port turn 14 min off a head-on ship the helm did
+    #: not yet hold was a rule 14 matter to the judge).
+    detection_range_m: Positive = 13000.0
     dcpa_m: Positive = 650.0  # the passing distance (at the CPA, or at tcpa_s if later) below which
-    tcpa_s: Positive = 720.0
+    tcpa_s: Positive = 1260.0
     inner_range_m: Positive = 750.0  # closing within this range is a risk whatever the CPA
     #: After the autopilot starts, it listens this long before it manoeuvres (rule 7(c): no
     #: assumptions on scanty information; a Class A ship under way reports every 2-10 s).

@@ -84,7 +84,8 @@ class Distribution:
     stop_tcpa_s: Band = Band(180.0, 480.0)
     late_tcpa_s: Band = Band(60.0, 150.0)
     late_turn_deg: Band = Band(30.0, 60.0)
-    after_s: float = 700.0  # the scenario runs this long past the last collision time
+    past_s: float = 300.0  # the path ends this long (undisturbed) past the last collision point
+    after_s: float = 1200.0  # the scenario runs this long past the last collision time
 
     def lines(self) -> list[str]:
         """The distribution in words (the README's table is made from these)."""
@@ -114,7 +115,8 @@ class Distribution:
             f"  wrong way: {self.wrong_way_turn_deg} deg to port at TCPA {self.wrong_way_tcpa_s} s",
             f"  stops: at TCPA {self.stop_tcpa_s} s",
             f"  late: {self.late_turn_deg} deg to starboard at TCPA {self.late_tcpa_s} s",
-            f"each scenario runs {self.after_s:g} s past its last collision time",
+            f"the path ends {self.past_s:g} s of sailing past the last collision point; the "
+            f"scenario runs up to {self.after_s:g} s past it (a run ends at arrival)",
         ]
         return out
 

@@ -16,7 +16,6 @@ from usv_wire.scenario import parse
 OWN_MMSI = 999000001
 TARGET_MMSI = 230000001
 SHIP_TYPES = {"engaged_in_fishing": 30, "under_way_sailing": 36}
-ARRIVE_EARLY_S = 300.0
 
 
 def _target(k: int, t: TargetDraw, own_speed_m_s: float) -> dict[str, Any]:
@@ -72,6 +71,7 @@ def scenario_text(s: ScenarioDraw, d: Distribution = DISTRIBUTION, ais_loss: flo
     """The file of a drawn scenario (``ais_loss``: the probability that a report is lost)."""
     last = max(t.time_to_collision_s for t in s.targets)
     duration = round(last + d.after_s)
+    path_s = last + d.past_s  # an undisturbed passage ends this long after the last meeting
     table: dict[str, Any] = {
         "name": s.name,
         "description": f"sampled encounter, {len(s.targets)} target(s)",
@@ -84,12 +84,9 @@ def scenario_text(s: ScenarioDraw, d: Distribution = DISTRIBUTION, ais_loss: flo
             "position_m": [0.0, 0.0],
             "heading_deg": 0.0,
             "speed_m_s": round(s.own_speed_m_s, 3),
-            # where an undisturbed passage ends ARRIVE_EARLY_S before the run does: room for the
-            # detours of avoidance, and an arrival to judge
-            "waypoints_m": [
-                [0.0, 0.0],
-                [float(round(s.own_speed_m_s * (duration - ARRIVE_EARLY_S))), 0.0],
-            ],
+            # the run lasts ``after_s - past_s`` longer than an undisturbed passage: room for
+            # the detours of avoidance, and an arrival to judge (a run ends at arrival)
+            "waypoints_m": [[0.0, 0.0], [float(round(s.own_speed_m_s * path_s)), 0.0]],
         },
         "targets": [_target(k, t, s.own_speed_m_s) for k, t in enumerate(s.targets)],
     }

@@ -122,11 +122,10 @@ class StandOn(Quiet):
             mode = st.mode
             if mode is Mode.KEEPING:
                 mode = self.must_act(ctx, e, st)[0]
-            out.append(
-                self._keeping(ctx, e, st)
-                if mode is Mode.KEEPING
-                else self._acting(ctx, e, st, mode)
-            )
+            if mode is Mode.KEEPING:
+                out += self._keeping(ctx, e, st)
+            else:
+                out.append(self._acting(ctx, e, st, mode))
         return out
 
     def observe(self, ctx: HelmContext, choice: Choice) -> None:
@@ -175,19 +174,37 @@ class StandOn(Quiet):
             )
         return Mode.KEEPING, ""
 
-    def _keeping(self, ctx: HelmContext, e: Encounter, st: Stand) -> Opinion:
+    def _keeping(self, ctx: HelmContext, e: Encounter, st: Stand) -> list[Opinion]:
+        """Keep course and speed (yields to another ship's give-way duty); and, for a ship on
+        the port side, never to port even then (17(c): whatever the own ship does for another
+        ship, she does not turn towards this one; it yields only under rule 2(b))."""
         s = ctx.space
-        off_course = np.abs(st.alteration(s.course_rad)) > KEEP_COURSE_RAD
+        alteration = st.alteration(s.course_rad)
+        off_course = np.abs(alteration) > KEEP_COURSE_RAD
         off_speed = np.abs(s.speed_m_s - st.reference_speed_m_s) > KEEP_SPEED_FRACTION * max(
             st.reference_speed_m_s, 0.5
         )
-        return Opinion(
-            f"rule 17 {e.mmsi}",
-            "17(a)(i)",
-            veto=off_course | off_speed,
-            relax=CONFLICTING_DUTIES,
-            why=f"rule 17(a)(i) ({e.mmsi}, {e.situation.label}): keep course and speed",
-        )
+        out = [
+            Opinion(
+                f"rule 17 {e.mmsi}",
+                "17(a)(i)",
+                veto=off_course | off_speed,
+                relax=CONFLICTING_DUTIES,
+                why=f"rule 17(a)(i) ({e.mmsi}, {e.situation.label}): keep course and speed",
+            )
+        ]
+        if e.situation is Situation.CROSSING_STAND_ON:
+            out.append(
+                Opinion(
+                    f"rule 17(c) {e.mmsi}",
+                    "17(c)",
+                    veto=alteration < -SIDE_TOLERANCE_RAD,
+                    relax=DEPARTURE,
+                    applies_from=CONFLICTING_DUTIES,
+                    why=f"rule 17(c) ({e.mmsi}): no turn to port for a ship on the port side",
+                )
+            )
+        return out
 
     def _acting(self, ctx: HelmContext, e: Encounter, st: Stand, mode: Mode) -> Opinion:
         t, s = self.table, ctx.space
