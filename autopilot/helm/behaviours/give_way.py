@@ -36,11 +36,20 @@ from autopilot.colregs.encounters import Encounter, passing_m, reclear_m
 from autopilot.colregs.situations import Situation
 from autopilot.geometry import velocity
 from autopilot.helm.behaviours.base import Quiet
-from autopilot.helm.opinion import DEPARTURE, Choice, HelmContext, Opinion, Picture
+from autopilot.helm.opinion import (
+    ALL_RULES,
+    CONFLICTING_DUTIES,
+    DEPARTURE,
+    Choice,
+    HelmContext,
+    Opinion,
+    Picture,
+)
 from usv_wire.scenario import GiveWayRule
 
 SIDE_TOLERANCE_RAD = math.radians(2.0)
 SPEED_HOLD_FRACTION = 0.05  # of the planned speed: a speed reduction held within this
+YIELD_TCPA_S = 720.0  # while standing on for one ship, a give-way duty to another from here
 
 
 class Stage(enum.Enum):
@@ -135,7 +144,10 @@ class GiveWay(Quiet):
         v = velocity(e.reference_rad, e.reference_speed_m_s)
         r = ctx.colav.risk
         if ctx.standing_on:
-            return firm_risk(ctx, c, v)
+            # and only once it presses: a give-way action is early enough at 12 minutes, and
+            # leaving the course kept for one ship for another 18 minutes off would trade a
+            # duty of now for one that can wait (and that the examiner does not yet see)
+            return firm_risk(ctx, c, v) and c.now.tcpa_s < YIELD_TCPA_S
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
@@ -191,11 +203,17 @@ class GiveWay(Quiet):
             if self.crossing_ahead_safes is not None:
                 crossing &= ahead < self.crossing_ahead_safes * safe
             veto |= crossing
+        # standing on for another ship, a duty that does not press yet waits (binds only once
+        # the stand-on course yields, as for a conflict of duties)
+        waits = (
+            ctx.standing_on and m.side == 0.0 and ctx.contacts[e.mmsi].now.tcpa_s >= YIELD_TCPA_S
+        )
         return Opinion(
             f"rule {self.situation.rule} {e.mmsi}",
             self.situation.rule,
             veto=veto,
             relax=DEPARTURE,
+            applies_from=CONFLICTING_DUTIES if waits else ALL_RULES,
             why=": ".join(why),
         )
 

@@ -25,10 +25,16 @@ class PassObstacle(Quiet):
         out = []
         for e in ctx.encounters.values():
             c = ctx.contacts.get(e.mmsi)
-            chosen = self.sides.get(e.mmsi)
-            if e.situation is not Situation.OBSTACLE or c is None or chosen is None:
+            if e.situation is not Situation.OBSTACLE or c is None:
                 continue
             side = passing_side(ctx.space, c)
+            chosen = self.sides.get(e.mmsi)
+            if chosen is None:  # the side she is being passed on now (a ship that stops while
+                # the own ship keeps out of her way is passed as she was: no weaving across)
+                now = ctx.space.index_of(ctx.motion.course_rad, ctx.motion.speed_m_s)
+                chosen = float(side[now]) if now is not None and side[now] != 0.0 else None
+            if chosen is None:
+                continue
             near = ctx.predictions[e.mmsi].passing_m < 2.0 * c.safe_m
             where = "starboard" if chosen > 0 else "port"
             out.append(
@@ -48,6 +54,9 @@ class PassObstacle(Quiet):
         for e in ctx.encounters.values():
             c = ctx.contacts.get(e.mmsi)
             if e.situation is Situation.OBSTACLE and e.mmsi not in self.sides and c is not None:
-                side = float(passing_side(ctx.space, c)[choice.index])
-                if side != 0.0:
-                    self.sides[e.mmsi] = side
+                side = passing_side(ctx.space, c)
+                now = ctx.space.index_of(ctx.motion.course_rad, ctx.motion.speed_m_s)
+                first = float(side[now]) if now is not None else 0.0
+                kept = first if first != 0.0 else float(side[choice.index])
+                if kept != 0.0:
+                    self.sides[e.mmsi] = kept

@@ -18,6 +18,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact
 from autopilot.helm.behaviours.base import Quiet
+from autopilot.helm.behaviours.give_way import YIELD_TCPA_S
 from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, Flag, HelmContext, Opinion
 from autopilot.helm.space import Prediction
 
@@ -56,6 +57,8 @@ class SafePassing(Quiet):
             # a conflict of duties (as give_way.firm_risk)
             doubtful = not keeping and ctx.standing_on
             inside = (p.widened_m if doubtful else p.risk_passing_m) < c.safe_m
+            # nor before that duty presses (see give_way.YIELD_TCPA_S)
+            waits = doubtful and c.now.tcpa_s >= YIELD_TCPA_S
             out.append(
                 Opinion(
                     f"safe passing {mmsi}",
@@ -63,7 +66,7 @@ class SafePassing(Quiet):
                     veto=inside,
                     cost=ROOM_WEIGHT * room,
                     relax=LAST_RESORT,
-                    applies_from=CONFLICTING_DUTIES if keeping else 0,
+                    applies_from=CONFLICTING_DUTIES if keeping or waits else 0,
                     why=f"pass {mmsi} at least {c.safe_m:.0f} m off",
                 )
             )
