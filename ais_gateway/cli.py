@@ -30,7 +30,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p = sub.add_parser("sim", parents=[common], help="transponder model over sim/truth/*")
     p.add_argument("--scenario", required=True, metavar="FILE", help="for [ais] noise and seed")
     p = sub.add_parser("udp", parents=[common], help="NMEA datagrams")
-    p.add_argument("--listen", required=True, metavar="HOST:PORT")
+    p.add_argument(
+        "--listen",
+        required=True,
+        metavar="[HOST]:PORT",
+        help="where to listen; without HOST, loopback only (give the LAN address of a "
+        "receiver's network to hear it, with a warning)",
+    )
     p = sub.add_parser("tcp", parents=[common], help="an NMEA feed served over TCP")
     p.add_argument("address", metavar="HOST:PORT")
     p = sub.add_parser("serial", parents=[common], help="a receiver on a serial port")
@@ -54,10 +60,12 @@ def main(argv: list[str] | None = None) -> int:
         rate = log_file.parse_rate(args.rate) if args.source == "file" else None
         if args.source == "file" and not args.path.is_file():
             raise ValueError(f"{args.path}: no such file")
+        zenoh = zenoh_options(args)
+        zenoh.config()  # refuses a plain listener beyond loopback
     except (ScenarioError, ValueError) as exc:
         log.error("%s", exc)
         return 2
-    with zenoh_options(args).open() as session:
+    with zenoh.open() as session:
         gateway = Gateway(args.source, session, args.record, args.status_period)
         tokens = []
 

@@ -16,6 +16,7 @@ from usv_wire.geodesy import LocalFrame
 from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import Ais, Colav, ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
+from usv_wire.signing import Signing, load_key
 
 log = logging.getLogger("usv-autopilot")
 
@@ -29,6 +30,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     source.add_argument("--scenario", type=Path, metavar="FILE", help="a scenario's own ship path")
     parser.add_argument("--mode", choices=["paper", "colregs"], help="default: the scenario's")
     parser.add_argument("--arm-timeout", type=float, default=60.0, metavar="S")
+    parser.add_argument(
+        "--signing-key",
+        metavar="FILE",
+        help="MAVLink 2 signing: sign every message with this key (64 hex digits or a "
+        "passphrase) and refuse the vehicle's frames not signed with it",
+    )
     parser.add_argument("--log-level", default="INFO")
     add_zenoh_arguments(parser)
     return parser.parse_args(argv)
@@ -46,12 +53,15 @@ def main(argv: list[str] | None = None) -> int:
             frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
         elif args.mission:
             path = from_qgc_wpl(args.mission)
-    except (ScenarioError, MissionError, OSError) as exc:
+        zenoh = zenoh_options(args)
+        zenoh.config()  # refuses a plain listener beyond loopback
+        signing = Signing(load_key(args.signing_key)) if args.signing_key else None
+    except (ScenarioError, MissionError, OSError, ValueError) as exc:
         log.error("%s", exc)
         return 2
     stop = StopFlag()
     try:
-        link = VehicleLink(args.vehicle)
+        link = VehicleLink(args.vehicle, signing=signing)
         link.wait_heartbeat()
         speed = link.read_param("WP_SPEED")
         if path is None:
@@ -60,7 +70,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise MissionError("the vehicle has no mission (fewer than two waypoints)")
         frame = frame or LocalFrame(*path[0])
         core = AutopilotCore(args.mmsi, path, speed, colav, frame, noise, args.mode)
-        with zenoh_options(args).open() as session:
+        with zenoh.open() as session:
             node = AutopilotNode(core, link, session, speed)
             node.take_command(args.arm_timeout)
             token = session.liveliness().declare_token(keys.alive("autopilot", str(args.mmsi)))

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from usv_wire.mavlink_io import Message, Transport, mavlink
+from usv_wire.signing import Signing
 
 log = logging.getLogger(__name__)
 
@@ -76,10 +77,13 @@ class VehicleState:
 
 
 class VehicleLink:
-    def __init__(self, url: str, system_id: int = 1) -> None:
+    """With ``signing``, everything sent is signed and the vehicle's frames are checked (a
+    stranger cannot pose as the boat either)."""
+
+    def __init__(self, url: str, system_id: int = 1, signing: Signing | None = None) -> None:
         self.url = url
         # a vehicle that is still booting gets half a minute to open its port
-        self.transport = Transport(url, system_id, COMPANION_COMPONENT, retries=30)
+        self.transport = Transport(url, system_id, COMPANION_COMPONENT, retries=30, signing=signing)
         self.codec = self.transport.codec
         self.state = VehicleState()
         self.texts: list[str] = []

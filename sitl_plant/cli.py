@@ -12,6 +12,7 @@ from usv_wire import keys
 from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
+from usv_wire.signing import load_key
 
 log = logging.getLogger("usv-plant")
 
@@ -41,6 +42,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="a companion computer sets the pace: 1x with the own ships held on course and "
         "speed by hand until armed, then never more than 1 s of sim time past its last "
         "GUIDED setpoint, so a busy machine does not change what a run shows",
+    )
+    parser.add_argument(
+        "--signing-key",
+        metavar="FILE",
+        help="MAVLink 2 signing on every link: sign with this key (64 hex digits or a "
+        "passphrase, as MAVProxy's 'signing key'), refuse and count what is not signed with it",
     )
     parser.add_argument("--log-level", default="INFO")
     add_zenoh_arguments(parser)
@@ -73,13 +80,16 @@ def main(argv: list[str] | None = None) -> int:
     try:
         scenario = load(args.scenario)
         urls = mavlink_urls(args.mavlink, [o.mmsi for o in scenario.own_ships])
+        zenoh = zenoh_options(args)
+        zenoh.config()  # refuses a plain listener beyond loopback
+        key = load_key(args.signing_key) if args.signing_key else None
     except (ScenarioError, ValueError) as exc:
         log.error("%s", exc)
         return 2
     stop = StopFlag()
-    with zenoh_options(args).open() as session:
+    with zenoh.open() as session:
         try:
-            plant = Plant(scenario, urls, session, args.speedup)
+            plant = Plant(scenario, urls, session, args.speedup, signing_key=key)
         except OSError as exc:
             log.error("cannot open a MAVLink link: %s", exc)
             return 2
@@ -129,7 +139,8 @@ def _report(plant: Plant) -> None:
         )
     for endpoint, links in zip(plant.endpoints, plant.links, strict=True):
         log.info(
-            "vehicle %d: mode %s, armed %s; handled %s; unknown %s; refused %s; bad data %d",
+            "vehicle %d: mode %s, armed %s; handled %s; unknown %s; refused %s; bad data %d; "
+            "signing %s, refused unsigned or wrongly signed %s",
             endpoint.system_id,
             endpoint.firmware.mode.name,
             endpoint.firmware.armed,
@@ -137,6 +148,8 @@ def _report(plant: Plant) -> None:
             dict(endpoint.unknown),
             dict(endpoint.refused),
             links.bad_data(),
+            "on" if endpoint.signing.enabled else "off",
+            dict(links.refused()),
         )
 
 

@@ -18,6 +18,7 @@ from sitl_plant.world import World
 from usv_wire import keys
 from usv_wire.scenario import Scenario
 from usv_wire.schemas import Codec
+from usv_wire.signing import Signing
 
 log = logging.getLogger(__name__)
 
@@ -56,6 +57,7 @@ class Plant:
         mavlink_urls: dict[int, list[str]],
         session: zenoh.Session | None,
         speedup: float,
+        signing_key: bytes | None = None,
     ) -> None:
         self.world = World(scenario)
         self.speedup = speedup
@@ -66,7 +68,10 @@ class Plant:
             if vessel.firmware is None:
                 continue
             endpoint = VehicleEndpoint(
-                vessel.firmware, vessel.system_id, SnapshotSource(self.world, vessel)
+                vessel.firmware,
+                vessel.system_id,
+                SnapshotSource(self.world, vessel),
+                Signing(signing_key),
             )
             self.endpoints.append(endpoint)
             self.links.append(VehicleLinks(endpoint, mavlink_urls.get(vessel.mmsi, [])))

@@ -11,19 +11,22 @@ import time
 
 from ais_gateway.gateway import Gateway
 from ais_gateway.sources import LineBuffer, StopFlag
+from usv_wire.exposure import warn_if_exposed
 
 log = logging.getLogger(__name__)
 
 
 def parse_host_port(text: str) -> tuple[str, int]:
+    """``HOST:PORT``; without a host, loopback (nothing listens beyond the machine unasked)."""
     host, sep, port = text.rpartition(":")
     if not sep or not port.isdigit() or not 0 < int(port) < 65536:
         raise ValueError(f"{text}: expected HOST:PORT")
-    return host or "0.0.0.0", int(port)
+    return host or "127.0.0.1", int(port)
 
 
 def run_udp(listen: str, gateway: Gateway, stop: StopFlag, ready: StopFlag | None = None) -> None:
     host, port = parse_host_port(listen)
+    warn_if_exposed(f"usv-ais udp --listen {listen}", host)
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
         sock.bind((host, port))
         sock.settimeout(0.2)

@@ -1,9 +1,11 @@
 """The MAVLink face of one own ship: what ArduPilot Rover 4.x answers, and the streams it sends.
 
-Pure core: messages come in already parsed, with the simulated time; replies go out through each
-link's ``send``. The adapter (``sitl_plant.vehicle.links``) owns the sockets. Behaviour follows
-Rover's ``GCS_MAVLink_Rover.cpp`` and ``GCS_Common.cpp``; setpoint semantics are in
-:mod:`sitl_plant.vehicle.setpoints`.
+Pure core: messages come in already parsed (and, with signing on, already checked by the link),
+with the simulated time; replies go out through each link's ``send``. The adapter
+(``sitl_plant.vehicle.links``) owns the sockets. Behaviour follows Rover's
+``GCS_MAVLink_Rover.cpp`` and ``GCS_Common.cpp``; the mission protocol is in
+:mod:`sitl_plant.vehicle.mission`, setpoint semantics in :mod:`sitl_plant.vehicle.setpoints`,
+the modes in :mod:`sitl_plant.vehicle.modes`.
 """
 
 from __future__ import annotations
@@ -11,55 +13,46 @@ from __future__ import annotations
 import logging
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 from sitl_plant.vehicle import setpoints
-from sitl_plant.vehicle.firmware import Event, Firmware
-from sitl_plant.vehicle.mission import MissionItem, Upload
+from sitl_plant.vehicle.firmware import Event, Firmware, Mode
+from sitl_plant.vehicle.link_state import Handler, LinkState
+from sitl_plant.vehicle.mission import MissionProtocol
 from sitl_plant.vehicle.telemetry import BUILDERS, DEFAULT_RATES_HZ, STREAMS, Snapshot
 from usv_wire.mavlink_io import Message, mavlink
+from usv_wire.signing import Signing
 
 log = logging.getLogger(__name__)
 
 MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES = 520
 FORCE_ARM_MAGIC = 21196
-_GLOBAL_FRAMES = {0, 3, 5, 6, 10, 11}
 
+__all__ = ["LinkState", "VehicleEndpoint"]
 
-@dataclass(slots=True)
-class LinkState:
-    """One MAVLink link as the vehicle sees it: its codec, its sender and its stream intervals."""
-
-    name: str
-    codec: mavlink.MAVLink
-    send: Callable[[Message], None]
-    intervals_s: dict[int, float] = field(default_factory=dict)
-    next_due_s: dict[int, float] = field(default_factory=dict)
-
-    def set_rate(self, msg_id: int, rate_hz: float) -> None:
-        if rate_hz <= 0.0:
-            self.intervals_s.pop(msg_id, None)
-            self.next_due_s.pop(msg_id, None)
-        else:
-            self.intervals_s[msg_id] = 1.0 / rate_hz
-            self.next_due_s[msg_id] = 0.0  # due at once, then at the new rate
+Params = tuple[float, ...]
 
 
 class VehicleEndpoint:
     """Answers one vehicle's links. ``snapshot()`` gives the state telemetry is built from."""
 
     def __init__(
-        self, firmware: Firmware, system_id: int, snapshot: Callable[[], Snapshot]
+        self,
+        firmware: Firmware,
+        system_id: int,
+        snapshot: Callable[[], Snapshot],
+        signing: Signing | None = None,
     ) -> None:
         self.firmware = firmware
         self.system_id = system_id
         self.snapshot = snapshot
+        #: The key all this vehicle's links sign and check with; SETUP_SIGNING changes it.
+        self.signing = signing or Signing()
         self.links: list[LinkState] = []
         self.unknown: Counter[str] = Counter()  # messages we do not model, by type
         self.refused: Counter[str] = Counter()  # setpoints refused, by reason
         self.handled: Counter[str] = Counter()
-        self._upload_link: LinkState | None = None
-        self._handlers: dict[str, Callable[[LinkState, Message, float], None]] = {
+        self.mission = MissionProtocol(firmware.mission, lambda: self.links, self.broadcast_text)
+        self._handlers: dict[str, Handler] = {
             "COMMAND_LONG": self._on_command_long,
             "COMMAND_INT": self._on_command_int,
             "SET_MODE": self._on_set_mode,
@@ -67,17 +60,28 @@ class VehicleEndpoint:
             "PARAM_REQUEST_LIST": self._on_param_request_list,
             "PARAM_REQUEST_READ": self._on_param_request_read,
             "PARAM_SET": self._on_param_set,
-            "MISSION_REQUEST_LIST": self._on_mission_request_list,
-            "MISSION_REQUEST_INT": self._on_mission_request,
-            "MISSION_REQUEST": self._on_mission_request,
-            "MISSION_COUNT": self._on_mission_count,
-            "MISSION_ITEM_INT": self._on_mission_item,
-            "MISSION_ITEM": self._on_mission_item,
-            "MISSION_CLEAR_ALL": self._on_mission_clear_all,
-            "MISSION_SET_CURRENT": self._on_mission_set_current,
+            "SETUP_SIGNING": self._on_setup_signing,
+            **self.mission.handlers(),
             "SET_POSITION_TARGET_GLOBAL_INT": self._on_position_target,
             "SET_POSITION_TARGET_LOCAL_NED": self._on_position_target,
             "SET_ATTITUDE_TARGET": self._on_attitude_target,
+        }
+        self._commands: dict[int, Callable[[LinkState, Params, float], int]] = {
+            mavlink.MAV_CMD_COMPONENT_ARM_DISARM: self._cmd_arm_disarm,
+            mavlink.MAV_CMD_DO_SET_MODE: self._cmd_set_mode,
+            mavlink.MAV_CMD_SET_MESSAGE_INTERVAL: lambda link, p, t: self._set_interval(
+                link, round(p[0]), p[1]
+            ),
+            mavlink.MAV_CMD_REQUEST_MESSAGE: lambda link, p, t: self._send_once(link, round(p[0])),
+            MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: lambda link, p, t: self._send_once(
+                link, mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION
+            ),
+            mavlink.MAV_CMD_GET_HOME_POSITION: lambda link, p, t: self._send_once(
+                link, mavlink.MAVLINK_MSG_ID_HOME_POSITION
+            ),
+            mavlink.MAV_CMD_DO_CHANGE_SPEED: self._cmd_change_speed,
+            mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH: lambda link, p, t: self._mode_result(Mode.RTL, t),
+            mavlink.MAV_CMD_MISSION_START: lambda link, p, t: self._mode_result(Mode.AUTO, t),
         }
         self._ignored = {"HEARTBEAT", "MISSION_ACK", "TIMESYNC", "SYSTEM_TIME", "AIS_VESSEL"}
 
@@ -122,42 +126,36 @@ class VehicleEndpoint:
         params = (msg.param1, msg.param2, msg.param3, msg.param4, float(msg.x), float(msg.y))
         self._ack(link, msg, msg.command, self._command(link, msg.command, params, t_s))
 
-    def _command(self, link: LinkState, command: int, p: tuple[float, ...], t_s: float) -> int:
-        fw = self.firmware
-        if command == mavlink.MAV_CMD_COMPONENT_ARM_DISARM:
-            if p[0] >= 0.5:
-                failure = fw.arm(t_s, force=round(p[1]) == FORCE_ARM_MAGIC)
-                if failure:
-                    self.broadcast_text(failure, mavlink.MAV_SEVERITY_CRITICAL)
-                    return mavlink.MAV_RESULT_FAILED
-                return mavlink.MAV_RESULT_ACCEPTED
-            fw.disarm()
+    def _command(self, link: LinkState, command: int, p: Params, t_s: float) -> int:
+        run = self._commands.get(command)
+        return mavlink.MAV_RESULT_UNSUPPORTED if run is None else run(link, p, t_s)
+
+    @staticmethod
+    def _result(ok: bool) -> int:
+        return mavlink.MAV_RESULT_ACCEPTED if ok else mavlink.MAV_RESULT_FAILED
+
+    def _mode_result(self, mode: Mode, t_s: float) -> int:
+        return self._result(self.firmware.set_mode(mode, t_s))
+
+    def _cmd_arm_disarm(self, link: LinkState, p: Params, t_s: float) -> int:
+        if p[0] < 0.5:
+            self.firmware.disarm()
             return mavlink.MAV_RESULT_ACCEPTED
-        if command == mavlink.MAV_CMD_DO_SET_MODE:
-            if not int(p[0]) & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
-                return mavlink.MAV_RESULT_FAILED
-            ok = fw.set_mode(round(p[1]), t_s)
-            return mavlink.MAV_RESULT_ACCEPTED if ok else mavlink.MAV_RESULT_FAILED
-        if command == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL:
-            return self._set_interval(link, round(p[0]), p[1])
-        if command == mavlink.MAV_CMD_REQUEST_MESSAGE:
-            return self._send_once(link, round(p[0]))
-        if command == MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES:
-            return self._send_once(link, mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
-        if command == mavlink.MAV_CMD_GET_HOME_POSITION:
-            return self._send_once(link, mavlink.MAVLINK_MSG_ID_HOME_POSITION)
-        if command == mavlink.MAV_CMD_DO_CHANGE_SPEED:
-            if p[1] < 0:
-                return mavlink.MAV_RESULT_FAILED
-            fw.set_speed(p[1])
-            return mavlink.MAV_RESULT_ACCEPTED
-        if command == mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH:
-            ok = fw.set_mode(11, t_s)
-            return mavlink.MAV_RESULT_ACCEPTED if ok else mavlink.MAV_RESULT_FAILED
-        if command == mavlink.MAV_CMD_MISSION_START:
-            ok = fw.set_mode(10, t_s)
-            return mavlink.MAV_RESULT_ACCEPTED if ok else mavlink.MAV_RESULT_FAILED
-        return mavlink.MAV_RESULT_UNSUPPORTED
+        failure = self.firmware.arm(t_s, force=round(p[1]) == FORCE_ARM_MAGIC)
+        if failure:
+            self.broadcast_text(failure, mavlink.MAV_SEVERITY_CRITICAL)
+        return self._result(failure is None)
+
+    def _cmd_set_mode(self, link: LinkState, p: Params, t_s: float) -> int:
+        if not int(p[0]) & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+            return mavlink.MAV_RESULT_FAILED
+        return self._result(self.firmware.set_mode(round(p[1]), t_s))
+
+    def _cmd_change_speed(self, link: LinkState, p: Params, t_s: float) -> int:
+        if p[1] < 0:
+            return mavlink.MAV_RESULT_FAILED
+        self.firmware.set_speed(p[1])
+        return mavlink.MAV_RESULT_ACCEPTED
 
     def _set_interval(self, link: LinkState, msg_id: int, interval_us: float) -> int:
         if msg_id not in BUILDERS:
@@ -233,138 +231,22 @@ class VehicleEndpoint:
         for each in self.links:
             each.send(self._param_value(each.codec, name))
 
-    # -- mission protocol -----------------------------------------------------------------------
+    # -- signing ------------------------------------------------------------------------------
 
-    def _on_mission_request_list(self, link: LinkState, msg: Message, t_s: float) -> None:
-        mission_type = getattr(msg, "mission_type", 0)
-        count = len(self.firmware.mission) if mission_type == 0 else 0
-        link.send(
-            link.codec.mission_count_encode(
-                msg.get_srcSystem(), msg.get_srcComponent(), count, mission_type
-            )
+    def _on_setup_signing(self, link: LinkState, msg: Message, t_s: float) -> None:
+        """SETUP_SIGNING, as ArduPilot takes it: the new key for every link of the vehicle (all
+        zeros: signing off). With signing on, only a frame signed with the key in force gets
+        here (the link refuses the rest), so only its holder can change or remove it."""
+        was = self.signing.enabled
+        self.signing.set_key(bytes(msg.secret_key))
+        state = "on" if self.signing.enabled else "off"
+        log.warning(
+            "SETUP_SIGNING from system %d on %s: signing %s (was %s)",
+            msg.get_srcSystem(),
+            link.name,
+            state,
+            "on" if was else "off",
         )
-
-    def _on_mission_request(self, link: LinkState, msg: Message, t_s: float) -> None:
-        mission = self.firmware.mission
-        if getattr(msg, "mission_type", 0) != 0 or not 0 <= msg.seq < len(mission):
-            self._mission_ack(link, msg, mavlink.MAV_MISSION_INVALID_SEQUENCE)
-            return
-        item = mission.items[msg.seq]
-        current = int(msg.seq == mission.current)
-        args = (item.param1, item.param2, item.param3, item.param4)
-        src, comp = msg.get_srcSystem(), msg.get_srcComponent()
-        if msg.get_type() == "MISSION_REQUEST_INT":
-            reply = link.codec.mission_item_int_encode(
-                src,
-                comp,
-                item.seq,
-                item.frame,
-                item.command,
-                current,
-                item.autocontinue,
-                *args,
-                round(item.lat_deg * 1e7),
-                round(item.lon_deg * 1e7),
-                item.alt_m,
-                0,
-            )
-        else:
-            reply = link.codec.mission_item_encode(
-                src,
-                comp,
-                item.seq,
-                item.frame,
-                item.command,
-                current,
-                item.autocontinue,
-                *args,
-                item.lat_deg,
-                item.lon_deg,
-                item.alt_m,
-                0,
-            )
-        link.send(reply)
-
-    def _mission_ack(
-        self, link: LinkState, msg: Message, result: int, mission_type: int = 0
-    ) -> None:
-        link.send(
-            link.codec.mission_ack_encode(
-                msg.get_srcSystem(), msg.get_srcComponent(), result, mission_type
-            )
-        )
-
-    def _on_mission_count(self, link: LinkState, msg: Message, t_s: float) -> None:
-        mission_type = getattr(msg, "mission_type", 0)
-        if mission_type != 0:
-            self._mission_ack(link, msg, mavlink.MAV_MISSION_UNSUPPORTED, mission_type)
-            return
-        mission = self.firmware.mission
-        if msg.count == 0:
-            mission.clear()
-            self._mission_ack(link, msg, mavlink.MAV_MISSION_ACCEPTED)
-            return
-        mission.upload = Upload(msg.count)
-        self._upload_link = link
-        self._request_item(link, msg, 0)
-
-    def _request_item(self, link: LinkState, msg: Message, seq: int) -> None:
-        link.send(
-            link.codec.mission_request_int_encode(
-                msg.get_srcSystem(), msg.get_srcComponent(), seq, 0
-            )
-        )
-
-    def _on_mission_item(self, link: LinkState, msg: Message, t_s: float) -> None:
-        mission = self.firmware.mission
-        upload = mission.upload
-        if upload is None or link is not self._upload_link:
-            self._mission_ack(link, msg, mavlink.MAV_MISSION_DENIED)
-            return
-        expected = upload.next_missing()
-        if msg.seq != expected:
-            if expected is not None:
-                self._request_item(link, msg, expected)
-            return
-        is_int = msg.get_type() == "MISSION_ITEM_INT"
-        scale = 1e-7 if is_int and msg.frame in _GLOBAL_FRAMES else 1.0
-        upload.items[msg.seq] = MissionItem(
-            seq=msg.seq,
-            frame=msg.frame,
-            command=msg.command,
-            lat_deg=msg.x * scale,
-            lon_deg=msg.y * scale,
-            alt_m=msg.z,
-            param1=msg.param1,
-            param2=msg.param2,
-            param3=msg.param3,
-            param4=msg.param4,
-            autocontinue=msg.autocontinue,
-        )
-        following = upload.next_missing()
-        if following is not None:
-            self._request_item(link, msg, following)
-            return
-        mission.replace([upload.items[i] for i in range(upload.count)])
-        mission.upload = None
-        self._upload_link = None
-        self._mission_ack(link, msg, mavlink.MAV_MISSION_ACCEPTED)
-        self.broadcast_text(f"Flight plan received ({upload.count} items)")
-
-    def _on_mission_clear_all(self, link: LinkState, msg: Message, t_s: float) -> None:
-        mission_type = getattr(msg, "mission_type", 0)
-        if mission_type != 0:
-            self._mission_ack(link, msg, mavlink.MAV_MISSION_UNSUPPORTED, mission_type)
-            return
-        self.firmware.mission.clear()
-        self._mission_ack(link, msg, mavlink.MAV_MISSION_ACCEPTED)
-
-    def _on_mission_set_current(self, link: LinkState, msg: Message, t_s: float) -> None:
-        mission = self.firmware.mission
-        if 0 < msg.seq < len(mission):
-            mission.current = msg.seq
-        for each in self.links:
-            each.send(each.codec.mission_current_encode(mission.current))
 
     # -- GUIDED setpoints -----------------------------------------------------------------------
 

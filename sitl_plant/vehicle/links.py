@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections import Counter
 
 from sitl_plant.controllers import clamp
 from sitl_plant.vehicle.endpoint import LinkState, VehicleEndpoint
@@ -60,8 +61,10 @@ class VehicleLinks:
     def __init__(self, endpoint: VehicleEndpoint, urls: list[str]) -> None:
         self.endpoint = endpoint
         self.transports: list[tuple[Transport, LinkState]] = []
-        for url in urls:
-            transport = Transport(url, endpoint.system_id, 1)
+        for link_id, url in enumerate(urls):
+            transport = Transport(
+                url, endpoint.system_id, 1, signing=endpoint.signing, link_id=link_id
+            )
             link = endpoint.add_link(url, transport.codec, transport.send)
             self.transports.append((transport, link))
             log.info("vehicle %d listening on %s", endpoint.system_id, url)
@@ -89,6 +92,13 @@ class VehicleLinks:
 
     def bad_data(self) -> int:
         return sum(t.bad_data for t, _ in self.transports)
+
+    def refused(self) -> Counter[str]:
+        """Frames the links refused (signing), by reason, over all links."""
+        total: Counter[str] = Counter()
+        for transport, _ in self.transports:
+            total.update(transport.refused)
+        return total
 
     def close(self) -> None:
         for transport, _ in self.transports:
