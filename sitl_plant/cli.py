@@ -6,6 +6,7 @@ import argparse
 import logging
 import math
 import sys
+from pathlib import Path
 
 from sitl_plant.plant import Plant
 from usv_wire import keys
@@ -49,6 +50,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="MAVLink 2 signing on every link: sign with this key (64 hex digits or a "
         "passphrase, as MAVProxy's 'signing key'), refuse and count what is not signed with it",
     )
+    parser.add_argument(
+        "--checkpoint",
+        type=Path,
+        metavar="FILE",
+        help="save the world here as it goes and, if the file exists at start, resume from it "
+        "(a plant killed mid-run comes back where it was)",
+    )
     parser.add_argument("--log-level", default="INFO")
     add_zenoh_arguments(parser)
     args = parser.parse_args(argv)
@@ -89,11 +97,15 @@ def main(argv: list[str] | None = None) -> int:
     stop = StopFlag()
     with zenoh.open() as session:
         try:
-            plant = Plant(scenario, urls, session, args.speedup, signing_key=key)
+            plant = Plant(
+                scenario, urls, session, args.speedup, signing_key=key, checkpoint=args.checkpoint
+            )
         except OSError as exc:
             log.error("cannot open a MAVLink link: %s", exc)
             return 2
         token = session.liveliness().declare_token(keys.alive("plant", scenario.name))
+        if plant.resumed:
+            log.warning("resumed from checkpoint %s at %.1f s", args.checkpoint, plant.world.t_s)
         log.info(
             "scenario %s: %d vessels, speedup %.0fx, ready",
             scenario.name,

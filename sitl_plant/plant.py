@@ -8,9 +8,11 @@ import selectors
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import zenoh
 
+from sitl_plant import checkpoint as checkpoints
 from sitl_plant.vehicle.endpoint import VehicleEndpoint
 from sitl_plant.vehicle.firmware import GUIDED_TIMEOUT_S
 from sitl_plant.vehicle.links import SnapshotSource, VehicleLinks
@@ -30,6 +32,8 @@ MAX_LAG_WALL_S = 0.25  # further behind than this and the clock slips instead of
 COMPANION_LEAD_S = 1.0
 #: ...but never wait longer than this for it: a companion that hangs meets Rover's timeout.
 COMPANION_WAIT_WALL_S = 1.0
+#: How often the world is saved when asked to (``--checkpoint``), in wall seconds.
+CHECKPOINT_PERIOD_WALL_S = 0.25
 
 
 @dataclass
@@ -58,8 +62,13 @@ class Plant:
         session: zenoh.Session | None,
         speedup: float,
         signing_key: bytes | None = None,
+        checkpoint: Path | None = None,
     ) -> None:
-        self.world = World(scenario)
+        resumed = checkpoints.load(checkpoint, scenario.name) if checkpoint else None
+        self.world = resumed or World(scenario)
+        self.resumed = resumed is not None
+        self.checkpoint = checkpoint
+        self._next_checkpoint_wall = 0.0
         self.speedup = speedup
         self.session = session
         self.endpoints: list[VehicleEndpoint] = []
@@ -106,6 +115,13 @@ class Plant:
         for endpoint in self.endpoints:
             endpoint.tick(t)
 
+    def save_checkpoint(self, now_wall: float, force: bool = False) -> None:
+        """Every ``CHECKPOINT_PERIOD_WALL_S`` (and at the end): what a restarted plant resumes."""
+        if self.checkpoint is None or not (force or now_wall >= self._next_checkpoint_wall):
+            return
+        checkpoints.save(self.world, self.checkpoint)
+        self._next_checkpoint_wall = now_wall + CHECKPOINT_PERIOD_WALL_S
+
     def poll_links(self) -> None:
         t = self.world.t_s
         for links in self.links:
@@ -130,7 +146,7 @@ class Plant:
         companion's last setpoint (waiting up to ``COMPANION_WAIT_WALL_S`` of wall time for
         it; one that stays silent longer meets Rover's own timeout).
         """
-        if wait_for_companion:
+        if wait_for_companion and not self.resumed:
             self.world.conn_own_ships_by_hand()
         self.publish_truth()
         rate = 1.0 if wait_for_companion and not self._all_armed() else self.speedup
@@ -163,6 +179,7 @@ class Plant:
                 if duration_s is not None and self.world.t_s >= duration_s - 1e-9:
                     break
             self.poll_links()
+            self.save_checkpoint(now)
             if now - last_report >= REPORT_PERIOD_WALL_S:
                 ratio = (self.world.t_s - report_sim) / (now - last_report)
                 waits = self.stats.companion_waits - report_waits
@@ -183,6 +200,7 @@ class Plant:
             timeout = max(0.0, next_step_wall - time.monotonic())
             if timeout > 0:
                 self._wait(timeout)
+        self.save_checkpoint(time.monotonic(), force=True)
         self.stats.sim_s = self.world.t_s
         self.stats.wall_s = time.monotonic() - wall0
         return self.stats

@@ -17,7 +17,7 @@ import pytest
 from tests import mavlink_by_hand as by_hand
 from tests.test_plant_process import WINDY, start_plant
 from usv_sitl.processes import ManagedProcess, free_port, free_udp_port
-from usv_wire.mavlink_io import Transport, mavlink
+from usv_wire.mavlink_io import Transport
 from usv_wire.signing import (
     NEW_STREAM_LAG,
     Signing,

@@ -32,6 +32,18 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         p.add_argument("--mode", choices=["paper", "colregs"])
         if name == "run":
             p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
+            p.add_argument(
+                "--supervise",
+                action="store_true",
+                help="restart a process that dies and record the fault in faults.jsonl "
+                "(default: a death ends the run)",
+            )
+            p.add_argument(
+                "--signing",
+                action="store_true",
+                help="MAVLink 2 signing between the autopilot and the vehicle, a fresh key "
+                "per run (signing.key in the run folder)",
+            )
     for name in ("score", "report"):
         p = sub.add_parser(name, help="recompute summary.json and report.png of a run folder")
         p.add_argument("folder", type=Path)
@@ -114,7 +126,9 @@ def main(argv: list[str] | None = None) -> int:
         log.error("--speedup: must be positive")
         return 2
     try:
-        outcome = launcher.run(scenario, args.scenario, out, args.speedup, mode)
+        outcome = launcher.run(
+            scenario, args.scenario, out, args.speedup, mode, args.supervise, args.signing
+        )
     except (ProcessDied, TimeoutError) as exc:
         log.error("run failed: %s", exc)
         return 1

@@ -25,6 +25,7 @@ from pathlib import Path
 import zenoh
 
 from usv_sitl import record, report, scoring
+from usv_sitl import supervise as guard
 from usv_sitl.processes import ManagedProcess, ProcessDied, free_port, free_udp_port
 from usv_wire import keys
 from usv_wire.geodesy import LocalFrame
@@ -114,7 +115,13 @@ def _alive(session: zenoh.Session, key: str) -> Callable[[], bool]:
 
 
 def run(
-    scenario: Scenario, scenario_path: Path, out: Path, speedup: float, mode: str | None
+    scenario: Scenario,
+    scenario_path: Path,
+    out: Path,
+    speedup: float,
+    mode: str | None,
+    supervise: bool = False,
+    signing: bool = False,
 ) -> RunOutcome:
     out.mkdir(parents=True, exist_ok=True)
     shutil.copy(scenario_path, out / "scenario.toml")
@@ -175,6 +182,7 @@ def run(
             *(["--mode", mode] if mode else []),
         ],
     }
+    guard.harden(commands, out, supervise=supervise, signing=signing)
     tokens = {
         "usv-plant": keys.alive("plant", scenario.name),
         "usv-ais": keys.alive("ais", "sim"),
@@ -186,14 +194,19 @@ def run(
     wall0 = time.monotonic()
     with ZenohOptions(listen=(hub,)).open() as session:
         subscribers = recorder.attach(session)
+        keeper = guard.keeper(supervise, out, commands, tokens, session, lambda: recorder.sim_s)
         try:
-            for name, argv in commands.items():  # all at once; each waits for what it needs
-                procs.append(ManagedProcess(name, argv, out / f"{name}.log"))
+            if keeper is not None:
+                procs = keeper.start_all()
+            for name, argv in commands.items() if keeper is None else ():
+                procs.append(ManagedProcess(name, argv, out / f"{name}.log"))  # all at once
             for proc in procs:
                 proc.wait_until(_alive(session, tokens[proc.name]), 60.0, "ready")
                 log.info("%s ready", proc.name)
-            _supervise(scenario, speedup, recorder, procs, wall0)
+            _supervise(scenario, speedup, recorder, procs, wall0, keeper)
         finally:
+            if keeper is not None:
+                keeper.stop_all()
             for proc in reversed(procs):
                 code = proc.stop()
                 log.debug("%s exited with %d", proc.name, code)
@@ -211,11 +224,14 @@ def _supervise(
     recorder: _Recorder,
     procs: list[ManagedProcess],
     wall0: float,
+    keeper: guard.Supervisor | None = None,
 ) -> None:
     deadline = wall0 + 60.0 + 3.0 * scenario.duration_s / speedup
     next_status = time.monotonic()
     while not recorder.finished and recorder.sim_s < scenario.duration_s:
-        for proc in procs:
+        if keeper is not None:
+            keeper.poll()  # restarts the dead (--supervise), records the fault
+        for proc in procs if keeper is None else ():
             proc.check_alive()
         recorder.pump_mavlink()
         now = time.monotonic()

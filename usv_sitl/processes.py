@@ -43,12 +43,13 @@ class ManagedProcess:
         log_path: Path,
         env: dict[str, str] | None = None,
         stdin: int | None = subprocess.DEVNULL,
+        append: bool = False,
     ) -> None:
         self.name = name
         self.argv = list(argv)
         self.log_path = log_path
         log_path.parent.mkdir(parents=True, exist_ok=True)
-        self._log = open(log_path, "wb")  # noqa: SIM115 - closed in stop()
+        self._log = open(log_path, "ab" if append else "wb")  # noqa: SIM115 - closed in stop()
         self.proc = subprocess.Popen(
             self.argv,
             stdout=self._log,
