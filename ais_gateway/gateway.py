@@ -12,6 +12,8 @@ from pyais.util import checksum
 
 from ais_gateway.nmea import AisDecoder, Output
 from usv_wire import keys
+from usv_wire.geodesy import LocalFrame
+from usv_wire.plausibility import Plausibility
 from usv_wire.schemas import AisPosition, AisStatic, AisStatus, Codec, NmeaSample
 
 log = logging.getLogger(__name__)
@@ -40,6 +42,8 @@ class Gateway:
         self._record: IO[str] | None = open(record, "a", encoding="ascii") if record else None  # noqa: SIM115
         self._next_status_t: float | None = None
         self.published = 0
+        #: Plausibility of positions (the frame: a tangent plane at the first report).
+        self.plausibility: Plausibility | None = None
 
     def _put(self, key: str, payload: bytes) -> None:
         if self.session is None:
@@ -57,9 +61,35 @@ class Gateway:
                 if self._record is not None:
                     self._record.write(tagged_line(out))
             elif isinstance(out, AisPosition):
-                self._put(keys.ais_position(out.mmsi), Codec.encode(out))
+                if self._plausible(out):
+                    self._put(keys.ais_position(out.mmsi), Codec.encode(out))
             elif isinstance(out, AisStatic):
                 self._put(keys.ais_static(out.mmsi), Codec.encode(out))
+
+    def _plausible(self, report: AisPosition) -> bool:
+        """Physics and MMSI checks (:mod:`usv_wire.plausibility`); refusals counted in
+        ``ais/status`` as ``implausible_<reason>``, the first of each reason logged."""
+        if self.plausibility is None:
+            self.plausibility = Plausibility(LocalFrame(report.lat_deg, report.lon_deg))
+        reason = self.plausibility.check(
+            mmsi=report.mmsi,
+            t_s=report.t_s,
+            lat_deg=report.lat_deg,
+            lon_deg=report.lon_deg,
+            sog_kn=report.sog_kn,
+            cog_deg=report.cog_deg,
+        )
+        if reason is None:
+            return True
+        if self.plausibility.counters[reason.value] == 1:
+            log.warning("position of %d not published: %s", report.mmsi, reason.value)
+        return False
+
+    def counters(self) -> dict[str, int]:
+        merged = dict(self.decoder.counters)
+        if self.plausibility is not None:
+            merged.update({f"implausible_{k}": v for k, v in self.plausibility.counters.items()})
+        return dict(sorted(merged.items()))
 
     def line(self, text: str, t_s: float) -> None:
         """One received line at receive time ``t_s`` (Unix seconds, real or simulated)."""
@@ -77,7 +107,7 @@ class Gateway:
             self._next_status_t = now + self.status_period_s
 
     def report_status(self, t_s: float) -> None:
-        counters = dict(sorted(self.decoder.counters.items()))
+        counters = self.counters()
         log.info("%s: %s", self.decoder.source, " ".join(f"{k}={v}" for k, v in counters.items()))
         self._put(keys.AIS_STATUS, Codec.encode(AisStatus(t_s, self.decoder.source, counters)))
 

@@ -7,6 +7,12 @@ risk is answered without waiting) run the planner and stream the course and spee
 Pilot in command: when a ground station takes the vehicle out of GUIDED the node stops
 commanding, says so, keeps tracking, and resumes when the vehicle is back in GUIDED. When the
 vehicle's heartbeat stops (it restarted) the node says so, waits for it and sets it up again.
+
+Inputs judged: every AIS report passes :mod:`usv_wire.plausibility` against the vehicle's clock
+before the tracker sees it (refusals counted by reason, in the decisions' ``alerts``); a ship the
+judge forgets to stay within its memory cap loses her track too. When no AIS report has come
+for ``AIS_SILENT_S`` of vehicle time while there are tracks, the node says so: the tracks coast
+on their predictions, their uncertainty growing, until reports come again.
 """
 
 from __future__ import annotations
@@ -17,12 +23,14 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import msgspec
 import zenoh
 
 from autopilot.core import AutopilotCore, OwnFix, decision_changed
 from autopilot.helm.command import Command
 from autopilot.link import GUIDED, HOLD, VehicleLink
 from usv_wire import keys
+from usv_wire.plausibility import Plausibility
 from usv_wire.schemas import AisPosition, AisStatic, Codec, Decision
 
 log = logging.getLogger(__name__)
@@ -31,6 +39,14 @@ TICK_S = 0.25
 TRACKS_PERIOD_S = 1.0
 AIS_VESSEL_PERIOD_S = 2.0
 LINK_LOST_S = 3.0
+#: A Class A ship under way reports every 2-10 s; 30 s of nothing from every ship is the feed.
+AIS_SILENT_S = 30.0
+#: New counts of alerts already raised go out with the next decision, or after this long.
+ALERTS_REFRESH_S = 30.0
+
+
+def _kinds(alerts: list[str]) -> set[str]:
+    return {a.split(":")[0] for a in alerts}
 
 
 @dataclass
@@ -61,6 +77,9 @@ class AutopilotNode:
         self._tracks_pub = session.declare_publisher(keys.usv_tracks(core.mmsi))
         self._decision_pub = session.declare_publisher(keys.usv_decision(core.mmsi))
         self._last_decision: Decision | None = None
+        self.plausibility = Plausibility(core.frame, core.mmsi)
+        self._last_report_vehicle_s: float | None = None
+        self._silent = False
         self._next_tick = self._next_tracks = self._next_ais = self._next_heartbeat = 0.0
         self._commanding = False
         self.finished = False
@@ -112,11 +131,56 @@ class AutopilotNode:
         n = 0
         while (sample := self._reports.try_recv()) is not None:
             report = self._codec.decode(sample.payload.to_bytes())
-            if report is not None:
+            if report is not None and self._plausible(report):
                 self.core.on_report(report)
                 n += 1
         self.stats.reports += n
+        if n:
+            self._last_report_vehicle_s = self.link.state.utc_s
         return n
+
+    def _plausible(self, report: AisPosition) -> bool:
+        reason = self.plausibility.check(
+            mmsi=report.mmsi,
+            t_s=report.t_s,
+            lat_deg=report.lat_deg,
+            lon_deg=report.lon_deg,
+            sog_kn=report.sog_kn,
+            cog_deg=report.cog_deg,
+            now_s=self.link.state.utc_s,
+        )
+        for mmsi in self.plausibility.evicted:  # the memory cap: the longest silent goes
+            self.core.tracker.tracks.pop(mmsi, None)
+        self.plausibility.evicted.clear()
+        if reason is None:
+            return True
+        if self.plausibility.counters[reason.value] == 1:
+            log.warning(
+                "AIS report of %d refused: %s (further ones are only counted)",
+                report.mmsi,
+                reason.value,
+            )
+        return False
+
+    def alerts(self, now: float) -> list[str]:
+        """What the decisions say of the inputs: AIS silence, and refusals by reason."""
+        out = []
+        heard = self._last_report_vehicle_s
+        silent = bool(self.core.tracker.tracks) and heard is not None and now - heard > AIS_SILENT_S
+        if silent != self._silent:
+            self._silent = silent
+            if silent:
+                log.warning(
+                    "no AIS report for %.0f s: coasting %d tracks on their predictions",
+                    now - (heard or now),
+                    len(self.core.tracker.tracks),
+                )
+            else:
+                log.info("AIS reports again: tracks updated")
+        if silent:
+            out.append("ais silent: tracks coasting")
+        out += [f"ais refused {k}: {v}" for k, v in sorted(self.plausibility.counters.items())]
+        return out
 
     def tick(self, now: float) -> None:
         s = self.link.state
@@ -145,8 +209,16 @@ class AutopilotNode:
         self._publish(now, command)
 
     def _publish(self, now: float, command: Command) -> None:
-        decision = self.core.decision_message(now, command)
-        if decision_changed(self._last_decision, decision):
+        decision = msgspec.structs.replace(
+            self.core.decision_message(now, command), alerts=self.alerts(now)
+        )
+        last = self._last_decision
+        if (
+            decision_changed(last, decision)
+            or last is None
+            or _kinds(last.alerts) != _kinds(decision.alerts)  # a new kind: at once
+            or (last.alerts != decision.alerts and now - last.t_s >= ALERTS_REFRESH_S)
+        ):
             self._decision_pub.put(Codec.encode(decision))
             self._last_decision = decision
             log.info("%s: %s", decision.behaviour, decision.reason)

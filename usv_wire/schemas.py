@@ -137,6 +137,9 @@ class Decision(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
     cross_track_m: float | None = None
     units: list[str] = []  # the behaviour units that shaped the decision
     rules: list[str] = []  # the rules they cite
+    #: What the node says of its inputs: AIS silent and tracks coasting, AIS reports refused as
+    #: implausible by reason (published whenever this changes, not only with the decision).
+    alerts: list[str] = []
 
 
 T = TypeVar("T")
