@@ -149,12 +149,25 @@ class VehicleLink:
     # -- connection and set-up ------------------------------------------------------------------
 
     def wait_heartbeat(self, timeout_s: float = 30.0) -> None:
+        """Until a boat's HEARTBEAT; ours goes out every second meanwhile, as a ground station's
+        does, so that a vehicle that answers whoever spoke last (a UDP server) knows us."""
         self.state.system_id = 0
-        self._await(
-            lambda m: m.get_type() == "HEARTBEAT" and self.state.system_id != 0,
-            timeout_s,
-            "waiting for a boat's HEARTBEAT",
-        )
+        deadline = time.monotonic() + timeout_s
+        while True:
+            self.send_heartbeat()
+            try:
+                self._await(
+                    lambda m: m.get_type() == "HEARTBEAT" and self.state.system_id != 0,
+                    min(1.0, max(deadline - time.monotonic(), 0.01)),
+                    "waiting for a boat's HEARTBEAT",
+                )
+                break
+            except LinkTimeout:
+                if time.monotonic() >= deadline:
+                    raise LinkTimeout(
+                        f"waiting for a boat's HEARTBEAT: no answer from the vehicle on "
+                        f"{self.url} in {timeout_s:.0f} s"
+                    ) from None
         log.info("vehicle %d on %s, mode %d", self.state.system_id, self.url, self.state.mode)
 
     def send_heartbeat(self) -> None:

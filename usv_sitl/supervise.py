@@ -156,6 +156,7 @@ class Supervisor:
         self._restarts: dict[str, deque[float]] = {name: deque() for name in commands}
         self._pending: dict[str, _Pending] = {}
         self.stopping = False
+        self._lock = threading.RLock()  # poll() may run on a watcher thread
 
     def start(self, name: str, append: bool = False) -> ManagedProcess:
         proc = ManagedProcess(name, self.commands[name], self.folder / f"{name}.log", append=append)
@@ -167,8 +168,11 @@ class Supervisor:
 
     def poll(self) -> None:
         """Restart what died; note what came back. Raises ProcessDied on a crash loop."""
-        if self.stopping:
-            return
+        with self._lock:
+            if not self.stopping:
+                self._poll()
+
+    def _poll(self) -> None:
         now = self.faults.now_s()
         for name, proc in list(self.procs.items()):
             if proc.alive:
@@ -212,7 +216,8 @@ class Supervisor:
         self._pending[name] = _Pending(fault, fresh)
 
     def stop_all(self) -> None:
-        self.stopping = True
+        with self._lock:
+            self.stopping = True
         for proc in reversed(list(self.procs.values())):
             proc.stop()
         for pending in self._pending.values():
