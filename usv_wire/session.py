@@ -50,7 +50,7 @@ class ZenohOptions:
             conf.insert_json5("connect/endpoints", json.dumps(list(self.connect)))
         listen = _endpoints(conf, "listen")
         if not listen or conf.get_json("listen/endpoints") == _DEFAULT_LISTEN:
-            listen = [LOOPBACK_LISTEN]  # Zenoh's own default is every interface
+            listen = [_loopback_listen(conf)]  # Zenoh's own default is every interface
             conf.insert_json5("listen/endpoints", json.dumps(listen))
         check_exposure(listen, _endpoints(conf, "connect"))
         return conf
@@ -65,6 +65,14 @@ def _endpoints(conf: zenoh.Config, section: str) -> list[str]:
     if isinstance(value, dict):
         value = value.get("peer") or []
     return [str(v) for v in value or []]
+
+
+def _loopback_listen(conf: zenoh.Config) -> str:
+    """``tcp/127.0.0.1:0``, or the first protocol a config allows when it excludes tcp (an
+    mTLS config allows ``tls`` only)."""
+    allowed = json.loads(conf.get_json("transport/link/protocols") or "null") or ["tcp"]
+    proto = "tcp" if "tcp" in allowed else str(allowed[0])
+    return f"{proto}/127.0.0.1:0"
 
 
 def check_exposure(listen: list[str], connect: list[str]) -> None:
