@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from usv_wire.geodesy import LocalFrame
@@ -40,6 +41,10 @@ def from_qgc_wpl(path: Path) -> list[tuple[float, float]]:
         except ValueError as exc:
             raise MissionError(f"{path}:{number}: {exc}") from exc
         if command == NAV_WAYPOINT:
+            if not (math.isfinite(lat) and -90.0 <= lat <= 90.0):
+                raise MissionError(f"{path}:{number}: latitude {fields[8]} is not one")
+            if not (math.isfinite(lon) and -180.0 <= lon <= 180.0):
+                raise MissionError(f"{path}:{number}: longitude {fields[9]} is not one")
             points.append((lat, lon))
     if len(points) < 2:
         raise MissionError(f"{path}: fewer than two waypoints")

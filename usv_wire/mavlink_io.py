@@ -96,20 +96,48 @@ class Transport:
             data = self._read()
             if not data:
                 return
-            try:
-                messages = self._parser.parse_buffer(data) or []
-            except mavlink.MAVError as exc:
+            yield from self.feed(data, datagram=isinstance(self._conn, mavutil.mavudp))
+
+    def feed(self, data: bytes, datagram: bool = False) -> list[Message]:
+        """The messages in received bytes (the pure half of ``poll``): bad bytes are counted in
+        ``bad_data`` and skipped, and parsing goes on after them. ``datagram``: the bytes are
+        one UDP datagram, which holds whole frames only, so what is left half-parsed at its
+        end is garbage (counted) and cannot swallow the next datagram's good frame."""
+        good = []
+        try:
+            messages = self._parser.parse_buffer(data) or []
+        except mavlink.MAVError as exc:
+            self.bad_data += 1
+            log.debug("%s: unparsable bytes: %s", self.url, exc)
+            messages = self._drain()
+        for msg in messages:
+            if msg.get_type() == "BAD_DATA":
                 self.bad_data += 1
-                log.debug("%s: unparsable bytes: %s", self.url, exc)
                 continue
-            for msg in messages:
-                if msg.get_type() == "BAD_DATA":
-                    self.bad_data += 1
-                    continue
-                if self.signing.enabled and not self._signed_with_our_key(msg):
-                    continue
-                self.received += 1
-                yield msg
+            if self.signing.enabled and not self._signed_with_our_key(msg):
+                continue
+            self.received += 1
+            good.append(msg)
+        if datagram and len(self._parser.buf) > self._parser.buf_index:
+            self.bad_data += 1
+            self._parser.buf = bytearray()
+            self._parser.buf_index = 0
+            self._parser.expected_length = mavlink.HEADER_LEN_V1 + 2
+        return good
+
+    def _drain(self) -> list[Message]:
+        """What is still whole in the parser's buffer after it raised on one frame."""
+        out = []
+        for _ in range(1024):
+            try:
+                msg = self._parser.parse_char(b"")
+            except mavlink.MAVError:
+                self.bad_data += 1
+                continue
+            if msg is None:
+                break
+            out.append(msg)
+        return out
 
     def _signed_with_our_key(self, msg: Message) -> bool:
         verdict = self.verifier.check(bytes(msg.get_msgbuf()), wall_stamp())
