@@ -1,15 +1,21 @@
-"""Shared fixtures: small scenarios, a fake ground-station link, and real processes on loopback."""
+"""Shared fixtures: small scenarios, a fake ground-station link, and real processes on loopback;
+and the check that no process outlives its test (``tests/leftovers.py``)."""
 
 from __future__ import annotations
 
+import os
+import signal
 from pathlib import Path
+from types import FrameType
 
 import pytest
 
 from sitl_plant.vehicle.endpoint import LinkState, VehicleEndpoint
 from sitl_plant.vehicle.links import SnapshotSource
 from sitl_plant.world import World
+from tests import leftovers
 from usv_wire.mavlink_io import Message, new_codec
+from usv_wire.process import STOP_WITH_PARENT
 from usv_wire.scenario import Scenario, parse
 
 REPO = Path(__file__).resolve().parent.parent
@@ -30,6 +36,45 @@ waypoints_m = [[0.0, 0.0], [1000.0, 0.0]]
 [environment]
 disturbances = false
 """
+
+
+#: How long a test's processes may take to end by themselves after it (a launcher's children
+#: winding down once it is gone); only a test that leaves something behind waits this long.
+LEFTOVER_GRACE_S = 20.0
+
+
+def _terminated(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt  # as Ctrl-C: pytest tears the fixtures down, the processes stop
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    leftovers.become_subreaper()
+    os.environ[STOP_WITH_PARENT] = str(os.getpid())  # a child stops when the session is gone
+    signal.signal(signal.SIGTERM, _terminated)
+
+
+@pytest.fixture(autouse=True)
+def no_process_left_behind():
+    """Fails a test (at teardown) that leaves a process running, after killing it."""
+    yield
+    left = leftovers.sweep(LEFTOVER_GRACE_S)
+    if left:
+        pytest.fail(
+            f"{len(left)} process(es) left running {LEFTOVER_GRACE_S:.0f} s after the test "
+            "(killed now): " + "; ".join(str(p) for p in left),
+            pytrace=False,
+        )
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    """After the last fixture is torn down (an interrupted session too): nothing is left."""
+    left = leftovers.sweep(LEFTOVER_GRACE_S)
+    if left:
+        reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+        if reporter is not None:
+            reporter.write_line(f"left running after the session (killed): {left}", red=True)
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
 
 def calm_scenario(extra: str = "") -> Scenario:

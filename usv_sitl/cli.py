@@ -3,16 +3,18 @@ record it, score it, draw it."""
 
 from __future__ import annotations
 
+import _thread
 import argparse
 import json
 import logging
+import signal
 import sys
 import time
 from pathlib import Path
 
 from usv_sitl import batch, launcher
 from usv_sitl.processes import ProcessDied
-from usv_wire.process import configure_logging
+from usv_wire.process import configure_logging, watch_parent
 from usv_wire.scenario import ScenarioError, load
 
 log = logging.getLogger("usv-sitl")
@@ -94,6 +96,10 @@ def _print_summary(folder: Path, summary: dict) -> None:
     sys.stdout.write("\n".join(summary_lines(folder, summary)) + "\n")
 
 
+def _interrupted(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     configure_logging(args.log_level)
@@ -125,6 +131,10 @@ def main(argv: list[str] | None = None) -> int:
     if not args.speedup > 0:
         log.error("--speedup: must be positive")
         return 2
+    # SIGTERM, or the process that started this one gone, stops the run as Ctrl-C does: the
+    # launcher's finally stops its three processes (they are in process groups of their own)
+    signal.signal(signal.SIGTERM, _interrupted)
+    watch_parent(_thread.interrupt_main, grace_s=60.0)
     try:
         outcome = launcher.run(
             scenario, args.scenario, out, args.speedup, mode, args.supervise, args.signing
@@ -132,6 +142,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ProcessDied, TimeoutError) as exc:
         log.error("run failed: %s", exc)
         return 1
+    except KeyboardInterrupt:
+        log.error("run interrupted: its processes are stopped")
+        return 130
     log.info("%.0f s of sim time in %.0f s of wall time", outcome.sim_s, outcome.wall_s)
     _print_summary(out, outcome.summary)
     (out / "outcome.json").write_text(

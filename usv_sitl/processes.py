@@ -1,9 +1,13 @@
 """Real processes on loopback: start a CLI in its own process group with its output in a log,
-wait until it is ready (never a fixed sleep), stop it with SIGINT and escalate if it hangs.
-Used by the launcher and by the integration tests alike."""
+wait until it is ready (never a fixed sleep), stop it with SIGINT and escalate if it hangs,
+then make sure nothing of its process group is left. A child stops by itself when the process
+that started it is gone (``USV_STOP_WITH_PARENT``, see :mod:`usv_wire.process`), since being in
+a group of its own it would not get a terminal's or a session's signals. Used by the launcher
+and by the integration tests alike."""
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import signal
@@ -12,6 +16,8 @@ import subprocess
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
+
+from usv_wire.process import STOP_WITH_PARENT
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +62,12 @@ class ManagedProcess:
             stderr=subprocess.STDOUT,
             stdin=stdin,
             start_new_session=True,
-            env={**os.environ, "PYTHONUNBUFFERED": "1", **(env or {})},
+            env={
+                **os.environ,
+                "PYTHONUNBUFFERED": "1",
+                STOP_WITH_PARENT: str(os.getpid()),
+                **(env or {}),
+            },
         )
         log.debug("started %s (pid %d): %s", name, self.proc.pid, " ".join(self.argv))
 
@@ -89,7 +100,8 @@ class ManagedProcess:
         raise TimeoutError(f"{self.name} not {what} after {timeout_s:.0f} s:\n{self.tail()}")
 
     def stop(self, grace_s: float = 10.0) -> int:
-        """SIGINT to the group, then SIGTERM, then SIGKILL; returns the exit code."""
+        """SIGINT to the group, then SIGTERM, then SIGKILL; then SIGKILL to whatever is left of
+        the group (the leader may be gone and a child of it not); returns the exit code."""
         for sig, wait_s in ((signal.SIGINT, grace_s), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
             if not self.alive:
                 break
@@ -101,5 +113,8 @@ class ManagedProcess:
                 self.proc.wait(wait_s)
             except subprocess.TimeoutExpired:
                 log.warning("%s did not stop on %s", self.name, signal.Signals(sig).name)
+        # the group outlives its leader while a member lives; its id is not reused until then
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(self.proc.pid, signal.SIGKILL)
         self._log.close()
         return int(self.proc.returncode if self.proc.returncode is not None else -9)

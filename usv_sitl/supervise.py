@@ -218,12 +218,18 @@ class Supervisor:
     def stop_all(self) -> None:
         with self._lock:
             self.stopping = True
+        failed: list[BaseException] = []
         for proc in reversed(list(self.procs.values())):
-            proc.stop()
+            try:
+                proc.stop()
+            except BaseException as exc:  # stop the others all the same, then say so
+                failed.append(exc)
         for pending in self._pending.values():
             self.faults.write(pending.fault)  # never recovered
         self._pending.clear()
         self.faults.close()
+        if failed:
+            raise failed[0]
 
 
 # -- what the launcher calls (a few lines there, the logic here) --------------------------------

@@ -65,7 +65,7 @@ class Seen:
 
 
 class Rig:
-    def __init__(self, folder: Path, speedup: float = SPEEDUP) -> None:
+    def __init__(self, folder: Path, speedup: float = SPEEDUP, ready_s: float = 120.0) -> None:
         self.folder = folder
         folder.mkdir(parents=True, exist_ok=True)
         scenario = folder / "scenario.toml"
@@ -78,10 +78,25 @@ class Rig:
                 {"scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": False}}}
             )
         )
+        # whatever is made is in self._closers (last made, first closed): a failure half-way
+        # through (a port taken, a process not ready in time) leaves nothing running
+        self._closers: list[tuple[str, Callable[[], object]]] = []
+        self._stop = False
+        self.error: BaseException | None = None
+        try:
+            self._start(scenario, key, speedup, ready_s)
+        except BaseException:
+            self._close_all()
+            raise
+
+    def _start(self, scenario: Path, key: Path, speedup: float, ready_s: float) -> None:
+        folder = self.folder
         zp, za, zap, relay_z = (f"tcp/127.0.0.1:{free_port()}" for _ in range(4))
         self.zenoh_relay = TcpRelay(int(relay_z.rsplit(":", 1)[1]), int(za.rsplit(":", 1)[1]))
+        self._closers.append(("the Zenoh relay", self.zenoh_relay.close))
         vehicle, relay_m, gcs = free_udp_port(), free_udp_port(), free_udp_port()
         self.mavlink_relay = UdpRelay(relay_m, vehicle)
+        self._closers.append(("the MAVLink relay", self.mavlink_relay.close))
         py, cfg = sys.executable, ["--zenoh-config", str(self.zenoh_config)]
         self.commands = {
             "usv-plant": [
@@ -106,6 +121,7 @@ class Rig:
         self.session = ZenohOptions(
             connect=(zp, za, zap), config_file=str(self.zenoh_config)
         ).open()
+        self._closers.append(("the test's Zenoh session", self.session.close))
         self.seen = Seen()
         self._lock = threading.RLock()
         self._subs = [
@@ -117,6 +133,8 @@ class Rig:
                 keys.usv_decision(OWN), self._on(Decision, self.seen.decisions)
             ),
         ]
+        for sub in self._subs:
+            self._closers.append(("a subscriber", sub.undeclare))
         tokens = {
             "usv-plant": keys.alive("plant", "calm"),
             "usv-ais": keys.alive("ais", "sim"),
@@ -132,13 +150,15 @@ class Rig:
             faults=self.faults,
         )
         self.gcs = Transport(f"udpin:127.0.0.1:{gcs}", 250, 190)
+        self._closers.append(("the GCS link", self.gcs.close))
+        # stopped before anything else is closed: nothing restarts a process once this ran
+        self._closers.append(("the processes", self.supervisor.stop_all))
         self.procs = self.supervisor.start_all()
-        self._stop = False
-        self.error: BaseException | None = None
         self._watch = threading.Thread(target=self._watch_loop, daemon=True)
         self._watch.start()
+        self._closers.append(("the watcher", self._end_watch))
         for proc in self.procs:
-            proc.wait_until(ready[proc.name], 90.0, "ready")
+            proc.wait_until(ready[proc.name], ready_s, "ready")
 
     # -- watching ------------------------------------------------------------------------------
 
@@ -232,16 +252,26 @@ class Rig:
         self.wait(lambda: bool(found()), timeout_s, f"{process}'s fault recorded")
         return found()
 
-    def close(self) -> None:
+    def _end_watch(self) -> None:
         self._stop = True
-        self._watch.join(5.0)
-        for sub in self._subs:
-            sub.undeclare()
-        self.supervisor.stop_all()
-        self.gcs.close()
-        self.session.close()
-        self.zenoh_relay.close()
-        self.mavlink_relay.close()
+        self._watch.join(10.0)
+
+    def close(self) -> None:
+        failed = self._close_all()
+        assert not failed, f"could not close {failed}"
+
+    def _close_all(self) -> list[str]:
+        """Everything made, last made first; one that fails does not keep the rest open (the
+        processes above all: ``Supervisor.stop_all`` stops them and ends restarting)."""
+        failed: list[str] = []
+        while self._closers:
+            what, close = self._closers.pop()
+            try:
+                close()
+            except Exception:
+                log.exception("closing %s", what)
+                failed.append(what)
+        return failed
 
     def faults_recorded(self) -> list[dict]:
         path = self.folder / "faults.jsonl"

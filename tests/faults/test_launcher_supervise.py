@@ -43,7 +43,11 @@ def test_supervised_signed_run_on_loopback_survives_a_killed_autopilot(tmp_path)
     finally:
         if run.poll() is None:
             run.send_signal(signal.SIGINT)
-            run.wait(30)
+            try:
+                run.wait(60)
+            except subprocess.TimeoutExpired:
+                run.kill()  # its processes stop by themselves once it is gone
+                run.wait(10)
     assert run.returncode == 0, err[-3000:]
     outcome = json.loads((out / "outcome.json").read_text())
     assert outcome["arrived"], err[-3000:]

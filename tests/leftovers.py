@@ -1,0 +1,117 @@
+"""No process outlives the test that started it.
+
+The project's processes run in process groups of their own (``ManagedProcess``), so nothing
+that ends a test session (a timeout, a signal, a test that fails half-way through its set-up)
+reaches them by itself. Three things here, wired in by ``conftest.py``:
+
+- the test session is a child subreaper (``PR_SET_CHILD_SUBREAPER``): a process whose parent
+  died (a launcher killed by a test) becomes the session's child instead of init's, so it is
+  seen below rather than lost;
+- after each test, :func:`survivors` lists the session's descendants still running; what has
+  not ended within a grace period is killed (its whole group) and the test fails at teardown;
+- at the end of the session the same, failing the session.
+
+The children also stop by themselves when the session is gone (``USV_STOP_WITH_PARENT``, see
+:mod:`usv_wire.process`): that covers a session killed with SIGKILL, where nothing here runs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import logging
+import os
+import signal
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+log = logging.getLogger(__name__)
+
+PR_SET_CHILD_SUBREAPER = 36
+
+
+@dataclass(frozen=True)
+class Proc:
+    pid: int
+    ppid: int
+    pgid: int
+    state: str
+    args: str
+
+    def __str__(self) -> str:
+        return f"pid {self.pid} (parent {self.ppid}, group {self.pgid}): {self.args[:200]}"
+
+
+def become_subreaper() -> bool:
+    """Orphaned descendants of this process become its children (Linux 3.4 and later)."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    return bool(libc.prctl(PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) == 0)
+
+
+def _read(pid: int) -> Proc | None:
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        args = Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return None
+    # pid (comm) state ppid pgrp ...: comm may hold spaces and parentheses
+    fields = stat[stat.rindex(")") + 2 :].split()
+    text = args.replace(b"\0", b" ").decode(errors="replace").strip()
+    return Proc(pid, int(fields[1]), int(fields[2]), fields[0], text)
+
+
+def descendants(root: int | None = None) -> list[Proc]:
+    """Every live (not zombie) process below ``root`` (this one by default)."""
+    root = os.getpid() if root is None else root
+    procs = [p for p in (_read(int(d.name)) for d in Path("/proc").iterdir() if d.name.isdigit())]
+    kids: dict[int, list[Proc]] = {}
+    for p in procs:
+        if p is not None:
+            kids.setdefault(p.ppid, []).append(p)
+    found: list[Proc] = []
+    todo = [root]
+    while todo:
+        for child in kids.get(todo.pop(), []):
+            todo.append(child.pid)
+            if child.state not in ("Z", "X"):
+                found.append(child)
+    return found
+
+
+def survivors(grace_s: float, root: int | None = None) -> list[Proc]:
+    """Descendants still running after up to ``grace_s`` (a process winding down may go)."""
+    deadline = time.monotonic() + grace_s
+    while True:
+        left = descendants(root)
+        if not left or time.monotonic() >= deadline:
+            return left
+        time.sleep(0.1)
+
+
+def kill(procs: list[Proc]) -> None:
+    """SIGKILL each process's group, or the process alone when it shares this one's group."""
+    own_group = os.getpgid(0)
+    for p in procs:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            if p.pgid != own_group:
+                os.killpg(p.pgid, signal.SIGKILL)
+            else:
+                os.kill(p.pid, signal.SIGKILL)
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and any(_alive(p.pid) for p in procs):
+        time.sleep(0.05)
+
+
+def _alive(pid: int) -> bool:
+    p = _read(pid)
+    return p is not None and p.state not in ("Z", "X")
+
+
+def sweep(grace_s: float) -> list[Proc]:
+    """Kill what is left below this process after ``grace_s``; returns what was left."""
+    left = survivors(grace_s)
+    if left:
+        log.error("left running: %s", "; ".join(str(p) for p in left))
+        kill(left)
+    return left
