@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections import Counter
 from pathlib import Path
 from typing import IO
 
@@ -42,10 +43,14 @@ class Gateway:
         self._record: IO[str] | None = open(record, "a", encoding="ascii") if record else None  # noqa: SIM115
         self._next_status_t: float | None = None
         self.published = 0
+        #: Zenoh samples put, by kind (nmea, position, static, status): ``published_<kind>``.
+        self.published_by: Counter[str] = Counter()
+        #: What the source itself counts (the sim: truth heard, sentences made and lost).
+        self.source_counters: Counter[str] = Counter()
         #: Plausibility of positions (the frame: a tangent plane at the first report).
         self.plausibility: Plausibility | None = None
 
-    def _put(self, key: str, payload: bytes) -> None:
+    def _put(self, kind: str, key: str, payload: bytes) -> None:
         if self.session is None:
             return
         publisher = self._publishers.get(key)
@@ -53,18 +58,19 @@ class Gateway:
             publisher = self._publishers[key] = self.session.declare_publisher(key)
         publisher.put(payload)
         self.published += 1
+        self.published_by[kind] += 1
 
     def publish(self, outputs: list[Output]) -> None:
         for out in outputs:
             if isinstance(out, NmeaSample):
-                self._put(keys.AIS_NMEA, Codec.encode(out))
+                self._put("nmea", keys.AIS_NMEA, Codec.encode(out))
                 if self._record is not None:
                     self._record.write(tagged_line(out))
             elif isinstance(out, AisPosition):
                 if self._plausible(out):
-                    self._put(keys.ais_position(out.mmsi), Codec.encode(out))
+                    self._put("position", keys.ais_position(out.mmsi), Codec.encode(out))
             elif isinstance(out, AisStatic):
-                self._put(keys.ais_static(out.mmsi), Codec.encode(out))
+                self._put("static", keys.ais_static(out.mmsi), Codec.encode(out))
 
     def _plausible(self, report: AisPosition) -> bool:
         """Physics and MMSI checks (:mod:`usv_wire.plausibility`); refusals counted in
@@ -86,9 +92,13 @@ class Gateway:
         return False
 
     def counters(self) -> dict[str, int]:
+        """The decoder's, the plausibility's (``implausible_<reason>``), what was published
+        (``published_<kind>``, this status message not yet among them) and the source's."""
         merged = dict(self.decoder.counters)
         if self.plausibility is not None:
             merged.update({f"implausible_{k}": v for k, v in self.plausibility.counters.items()})
+        merged.update({f"published_{k}": v for k, v in self.published_by.items()})
+        merged.update(self.source_counters)
         return dict(sorted(merged.items()))
 
     def line(self, text: str, t_s: float) -> None:
@@ -109,7 +119,9 @@ class Gateway:
     def report_status(self, t_s: float) -> None:
         counters = self.counters()
         log.info("%s: %s", self.decoder.source, " ".join(f"{k}={v}" for k, v in counters.items()))
-        self._put(keys.AIS_STATUS, Codec.encode(AisStatus(t_s, self.decoder.source, counters)))
+        self._put(
+            "status", keys.AIS_STATUS, Codec.encode(AisStatus(t_s, self.decoder.source, counters))
+        )
 
     def close(self, t_s: float) -> None:
         self.decoder.flush()

@@ -80,11 +80,16 @@ def main(argv: list[str] | None = None) -> int:
             finally:
                 token.undeclare()
             log.info(
-                "stopped: %d ticks, %d setpoints, %d AIS reports; tracker %s",
+                "stopped: %d ticks, %d setpoints, %d AIS reports (of %d received, %d "
+                "undecodable, refused %s); tracker %s, %d tracks",
                 node.stats.ticks,
                 node.stats.setpoints,
                 node.stats.reports,
+                node.stats.received,
+                node.stats.undecodable,
+                dict(node.plausibility.counters),
                 dict(core.tracker.counters),
+                len(core.tracker.tracks),
             )
     except (LinkTimeout, CommandRejected, MissionError, OSError) as exc:
         log.error("%s", exc)

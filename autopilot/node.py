@@ -53,7 +53,9 @@ def _kinds(alerts: list[str]) -> set[str]:
 class NodeStats:
     ticks: int = 0
     setpoints: int = 0
-    reports: int = 0
+    received: int = 0  # every AIS position sample taken from Zenoh
+    undecodable: int = 0  # of those, not an AisPosition
+    reports: int = 0  # of those, plausible: handed to the tracker (the rest refused, by reason)
     reconnects: int = 0
 
 
@@ -130,8 +132,11 @@ class AutopilotNode:
                 self.core.on_static(static)
         n = 0
         while (sample := self._reports.try_recv()) is not None:
+            self.stats.received += 1
             report = self._codec.decode(sample.payload.to_bytes())
-            if report is not None and self._plausible(report):
+            if report is None:
+                self.stats.undecodable += 1
+            elif self._plausible(report):
                 self.core.on_report(report)
                 n += 1
         self.stats.reports += n

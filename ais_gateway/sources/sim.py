@@ -20,6 +20,7 @@ def run(session: zenoh.Session, gateway: Gateway, bank: TransponderBank, stop: S
     """Until stopped; returns the last truth time seen. The Zenoh callback only queues."""
     codec = Codec(Truth)
     subscriber = session.declare_subscriber(keys.TRUTH_ALL, zenoh.handlers.FifoChannel(100_000))
+    counters = gateway.source_counters
     last_t = 0.0
     try:
         while not stop():
@@ -28,11 +29,14 @@ def run(session: zenoh.Session, gateway: Gateway, bank: TransponderBank, stop: S
                 time.sleep(0.002)
                 continue
             truth = codec.decode(sample.payload.to_bytes())
+            counters["truth_received"] += 1
             if truth is None:
+                counters["truth_undecodable"] += 1
                 continue
             last_t = truth.utc_s
             for sentence in bank.observe(truth):
                 gateway.line(sentence, truth.utc_s)
+            counters["transponder_sentences"], counters["transponder_lost"] = bank.sent, bank.lost
     finally:
         subscriber.undeclare()
     return last_t
