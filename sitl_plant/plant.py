@@ -150,7 +150,7 @@ class Plant:
             self.world.conn_own_ships_by_hand()
         self.publish_truth()
         rate = 1.0 if wait_for_companion and not self._all_armed() else self.speedup
-        wall0 = time.monotonic()
+        wall0 = started = time.monotonic()  # wall0 moves (a wait, arming); started does not
         sim0 = self.world.t_s
         last_report = wall0
         report_sim = sim0
@@ -202,7 +202,7 @@ class Plant:
                 self._wait(timeout)
         self.save_checkpoint(time.monotonic(), force=True)
         self.stats.sim_s = self.world.t_s
-        self.stats.wall_s = time.monotonic() - wall0
+        self.stats.wall_s = time.monotonic() - started
         return self.stats
 
     def _companion_behind(self, now_wall: float) -> bool:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 import socket
 import sys
 import time
@@ -192,6 +193,7 @@ def test_a_companion_sets_the_pace_and_the_boat_keeps_her_way_until_armed(tmp_pa
     client = Client(f"tcp:127.0.0.1:{port}")
     try:
         client.wait_heartbeat()
+        t_heard = time.monotonic()
         for msg_id in (33, 74, 2):
             assert client.set_interval(msg_id, 10.0) == 0
         client.pump(lambda: client.sim_s > 3.0)
@@ -205,7 +207,11 @@ def test_a_companion_sets_the_pace_and_the_boat_keeps_her_way_until_armed(tmp_pa
         texts = client.seen["STATUSTEXT"]
         assert client.pump(lambda: any("3secs" in t.text for t in texts), 10.0)
         assert client.sim_s - sent_at >= 3.0
+        t_done = time.monotonic()
     finally:
         client.close()
         assert proc.stop() == 0
     assert "ran on without it 1 times" in proc.tail()
+    # the wall time of the whole run, not since its last wait for the companion
+    ran = re.search(r"ran [\d.]+ s of sim time in ([\d.]+) s wall", proc.tail())
+    assert ran is not None and float(ran[1]) >= t_done - t_heard - 0.2, proc.tail()
