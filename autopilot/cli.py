@@ -80,16 +80,20 @@ def main(argv: list[str] | None = None) -> int:
             finally:
                 token.undeclare()
             log.info(
-                "stopped: %d ticks, %d setpoints, %d AIS reports (of %d received, %d "
-                "undecodable, refused %s); tracker %s, %d tracks",
+                "stopped: %d ticks, %d setpoints, %d decisions and %d tracks messages published, "
+                "%d AIS reports (of %d received, %d undecodable, refused %s); tracker %s, "
+                "%d tracks, %d reconnections",
                 node.stats.ticks,
                 node.stats.setpoints,
+                node.stats.decisions,
+                node.stats.tracks,
                 node.stats.reports,
                 node.stats.received,
                 node.stats.undecodable,
                 dict(node.plausibility.counters),
                 dict(core.tracker.counters),
                 len(core.tracker.tracks),
+                node.stats.reconnects,
             )
     except (LinkTimeout, CommandRejected, MissionError, OSError) as exc:
         log.error("%s", exc)

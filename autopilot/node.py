@@ -57,6 +57,8 @@ class NodeStats:
     undecodable: int = 0  # of those, not an AisPosition
     reports: int = 0  # of those, plausible: handed to the tracker (the rest refused, by reason)
     reconnects: int = 0
+    decisions: int = 0  # published on usv/<mmsi>/decision
+    tracks: int = 0  # messages published on usv/<mmsi>/tracks
 
 
 class AutopilotNode:
@@ -225,6 +227,7 @@ class AutopilotNode:
             or (last.alerts != decision.alerts and now - last.t_s >= ALERTS_REFRESH_S)
         ):
             self._decision_pub.put(Codec.encode(decision))
+            self.stats.decisions += 1
             self._last_decision = decision
             log.info("%s: %s", decision.behaviour, decision.reason)
         tracks_due, ais_due = now >= self._next_tracks, now >= self._next_ais
@@ -233,6 +236,7 @@ class AutopilotNode:
         tracks = self.core.tracks_message(now)  # once, for Zenoh and for the vehicle
         if tracks_due:
             self._tracks_pub.put(Codec.encode(tracks))
+            self.stats.tracks += 1
             self._next_tracks = now + TRACKS_PERIOD_S
         if ais_due:
             for t in tracks.tracks:
