@@ -26,7 +26,10 @@ def from_scenario(scenario: Scenario, mmsi: int) -> list[tuple[float, float]]:
 
 def from_qgc_wpl(path: Path) -> list[tuple[float, float]]:
     """NAV_WAYPOINT items of a QGC WPL 110 file, home (item 0) included as the start."""
-    lines = path.read_text(encoding="utf-8").splitlines()
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except UnicodeDecodeError as exc:
+        raise MissionError(f"{path}: not UTF-8 text (byte {exc.start}): {exc.reason}") from exc
     if not lines or not lines[0].startswith("QGC WPL 110"):
         raise MissionError(f"{path}: not a QGC WPL 110 file (first line {lines[:1]})")
     points = []

@@ -371,6 +371,8 @@ def load(path: str | Path) -> Scenario:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from exc
+    except UnicodeDecodeError as exc:  # a ValueError: usv-sitl took it for a crash
+        raise ScenarioError(f"{path}: not UTF-8 text (byte {exc.start}): {exc.reason}") from exc
     return parse(text, str(path))
 
 

@@ -16,7 +16,7 @@ from autopilot.mission import MissionError, from_qgc_wpl
 from tests.conftest import AIS_DATA, CALM, Bench, calm_scenario
 from tests.mav_client import velocity_target
 from usv_wire.mavlink_io import Transport, mavlink, new_codec
-from usv_wire.scenario import ScenarioError, parse
+from usv_wire.scenario import ScenarioError, load, parse
 from usv_wire.schemas import AisPosition
 
 FUZZ = settings(
@@ -194,7 +194,7 @@ def test_mission_reader_refuses_with_a_message_or_gives_real_points(tmp_path_fac
     path.write_bytes(mutate(WPL.encode(), edits))
     try:
         points = from_qgc_wpl(path)
-    except (MissionError, UnicodeDecodeError) as exc:
+    except MissionError as exc:
         assert str(exc)
         return
     assert len(points) >= 2
@@ -207,4 +207,21 @@ def test_mission_reader_refuses_impossible_coordinates(tmp_path, value):
     path = tmp_path / "m.waypoints"
     path.write_text(WPL.replace("38.01\t121.01", f"{value}\t121.01"))
     with pytest.raises(MissionError, match="latitude"):
+        from_qgc_wpl(path)
+
+
+# -- what the coverage-guided runs found (tests/fuzz/atheris_main.py) ---------------------------
+
+
+def test_a_scenario_file_that_is_not_utf8_is_refused_with_a_message(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_bytes(CALM.encode() + b"# \xff\n")  # usv-sitl run died on it with a traceback
+    with pytest.raises(ScenarioError, match="not UTF-8 text"):
+        load(path)
+
+
+def test_a_mission_file_that_is_not_utf8_is_refused_with_a_message(tmp_path):
+    path = tmp_path / "m.waypoints"
+    path.write_bytes(WPL.encode() + b"\xb0\n")
+    with pytest.raises(MissionError, match="not UTF-8 text"):
         from_qgc_wpl(path)
