@@ -3,8 +3,9 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 SCENARIO ?= scenarios/paper_three_ships.toml
+FUZZ_SECONDS ?= 300
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench fuzz clean
 
 $(BIN)/activate:
 	$(PY) -m venv $(VENV)
@@ -32,5 +33,10 @@ test: lint
 bench: $(VENV)/.installed
 	$(BIN)/python -m benchmarks
 
+# Coverage-guided fuzzing (atheris) of the four readers of outside input, FUZZ_SECONDS each;
+# the corpus and any crash input are kept in fuzz-runs/ (tests/fuzz/campaign.py)
+fuzz: $(VENV)/.installed-test
+	$(BIN)/python -m tests.fuzz.campaign --seconds $(FUZZ_SECONDS) --out fuzz-runs
+
 clean:
-	rm -rf $(VENV) .mypy_cache .pytest_cache .ruff_cache runs
+	rm -rf $(VENV) .mypy_cache .pytest_cache .ruff_cache runs fuzz-runs
