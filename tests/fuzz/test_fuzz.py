@@ -1,8 +1,8 @@
-"""Fuzzing the four readers of outside input, with hypothesis (coverage-guided in the long run:
-``tests/fuzz/atheris_main.py``, atheris: ``make fuzz`` or ``-m fuzz``): the NMEA decoder, the MAVLink endpoint
-(random bytes and mutated valid frames from a client), the scenario loader and the mission file
-reader. For each: nothing raised past the error path, a good input beside a bad one is never
-lost, and every refusal is counted."""
+"""Fuzzing the four readers of outside input, with hypothesis (coverage-guided in the long
+run: ``tests/fuzz/atheris_main.py``, atheris, ``make fuzz`` or ``-m fuzz``): the NMEA decoder,
+the MAVLink endpoint (random bytes and mutated valid frames from a client), the scenario loader
+and the mission file reader. For each: nothing raised past the error path, a good input beside
+a bad one is never lost, and every refusal is counted."""
 
 from __future__ import annotations
 
