@@ -29,9 +29,11 @@ def cmdline(pid: int) -> str:
         return ""
 
 
-def listening(pids: set[int]) -> list[tuple[str, str, int]]:
-    """(protocol, local address, pid) of every listening or bound socket of ``pids``."""
-    out = subprocess.run(["ss", "-ltnupH"], capture_output=True, text=True, check=True).stdout
+def listening(pids: set[int], netns: list[str] | None = None) -> list[tuple[str, str, int]]:
+    """(protocol, local address, pid) of every listening or bound socket of ``pids``; ``netns``:
+    the command that enters the network namespace they are in (``Netns.enter``)."""
+    argv = [*(netns or []), "ss", "-ltnupH"]
+    out = subprocess.run(argv, capture_output=True, text=True, check=True).stdout
     found = []
     for line in out.splitlines():
         cols = line.split()
@@ -50,5 +52,5 @@ def host_of(address: str) -> str:
     return host.removeprefix("[::ffff:").removesuffix("]").strip("[]")
 
 
-def beyond_loopback(pids: set[int]) -> list[tuple[str, str, int]]:
-    return [s for s in listening(pids) if not is_loopback(host_of(s[1]))]
+def beyond_loopback(pids: set[int], netns: list[str] | None = None) -> list[tuple[str, str, int]]:
+    return [s for s in listening(pids, netns) if not is_loopback(host_of(s[1]))]
