@@ -61,21 +61,35 @@ def _read(pid: int) -> Proc | None:
     return Proc(pid, int(fields[1]), int(fields[2]), fields[0], text)
 
 
+def _children(pid: int) -> list[int]:
+    """``pid``'s children, from each of its threads' ``children`` file (cheap: no /proc scan)."""
+    found: list[int] = []
+    try:
+        tasks = list(Path(f"/proc/{pid}/task").iterdir())
+    except OSError:
+        return found
+    for task in tasks:
+        try:
+            found += [int(c) for c in (task / "children").read_text().split()]
+        except OSError:
+            continue
+    return found
+
+
 def descendants(root: int | None = None) -> list[Proc]:
     """Every live (not zombie) process below ``root`` (this one by default)."""
-    root = os.getpid() if root is None else root
-    procs = [p for p in (_read(int(d.name)) for d in Path("/proc").iterdir() if d.name.isdigit())]
-    kids: dict[int, list[Proc]] = {}
-    for p in procs:
-        if p is not None:
-            kids.setdefault(p.ppid, []).append(p)
+    todo = [os.getpid() if root is None else root]
     found: list[Proc] = []
-    todo = [root]
+    seen: set[int] = set()
     while todo:
-        for child in kids.get(todo.pop(), []):
-            todo.append(child.pid)
-            if child.state not in ("Z", "X"):
-                found.append(child)
+        for pid in _children(todo.pop()):
+            if pid in seen:
+                continue
+            seen.add(pid)
+            todo.append(pid)
+            proc = _read(pid)
+            if proc is not None and proc.state not in ("Z", "X"):
+                found.append(proc)
     return found
 
 
