@@ -7,6 +7,7 @@ processes listening, on the protocols it must), checked, and all stopped at once
 
 from __future__ import annotations
 
+import logging
 import os
 import signal
 import sys
@@ -20,6 +21,7 @@ from tests.faults.sockets import children, cmdline, host_of, listening
 from usv_sitl.processes import ManagedProcess
 from usv_wire.exposure import is_loopback
 
+log = logging.getLogger(__name__)
 pytestmark = pytest.mark.skipif(not Netns.available(), reason="needs unshare -n (root)")
 
 
@@ -42,12 +44,13 @@ def test_every_command_without_endpoints_listens_on_loopback_only(tmp_path):
             {"tcp", "udp"},
         ),
     }
+    t0 = time.monotonic()
     netns = Netns(tmp_path)
     procs: dict[str, ManagedProcess] = {}
     try:
         for name, (argv, _) in commands.items():
-            log = tmp_path / f"{name.replace(' ', '-')}.log"
-            procs[name] = ManagedProcess(name, [*netns.enter, *argv], log)
+            log_path = tmp_path / f"{name.replace(' ', '-')}.log"
+            procs[name] = ManagedProcess(name, [*netns.enter, *argv], log_path)
 
         def pids_of(name: str) -> set[int]:
             pid = procs[name].proc.pid
@@ -69,6 +72,7 @@ def test_every_command_without_endpoints_listens_on_loopback_only(tmp_path):
         while not up():
             assert time.monotonic() < deadline, {n: p.tail(10) for n, p in procs.items()}
             time.sleep(0.2)
+        log.info("%d processes listening after %.1f s", len(procs) + 3, time.monotonic() - t0)
         everyone = set().union(*map(pids_of, commands))
         sockets = listening(everyone, netns.enter)
         owners = {pid for _, _, pid in sockets}
@@ -83,6 +87,8 @@ def test_every_command_without_endpoints_listens_on_loopback_only(tmp_path):
         for proc in procs.values():  # all at once, then each waited for (and escalated)
             if proc.alive:
                 os.killpg(proc.proc.pid, signal.SIGINT)
+        t_stop = time.monotonic()
         for proc in procs.values():
             proc.stop()
         netns.close()
+        log.info("stopped in %.1f s", time.monotonic() - t_stop)
