@@ -1,7 +1,8 @@
 """A coverage-guided campaign: each target of ``targets.py`` under atheris for a time budget, one
 process each, and what came of it: executions, coverage (libFuzzer's ``cov``: code edges
 reached, ``ft``: features), the corpus kept, crashes (inputs libFuzzer wrote), and the
-target's own counts (accepted, refused by reason).
+target's own counts (accepted, refused by reason); then the MAVLink corpus sent by a real client
+to a real ``usv-plant`` over UDP (``replay.py``).
 
     .venv/bin/python -m tests.fuzz.campaign --seconds 300 --out fuzz-runs [TARGET ...]
 
@@ -21,6 +22,7 @@ import sys
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from tests.fuzz.replay import replay
 from tests.fuzz.targets import TARGETS
 
 log = logging.getLogger("fuzz")
@@ -104,8 +106,17 @@ def main(argv: list[str] | None = None) -> int:
             o.counts.get("accepted"),
             o.counts.get("refused"),
         )
-    (args.out / "summary.json").write_text(json.dumps([asdict(o) for o in outcomes], indent=1))
-    return 1 if any(o.crashes or o.exit_code for o in outcomes) else 0
+    summary: dict = {"targets": [asdict(o) for o in outcomes]}
+    ok = not any(o.crashes or o.exit_code for o in outcomes)
+    if "mavlink" in args.targets:  # the corpus it built, through a real plant's socket
+        corpus = args.out / "corpus-mavlink"
+        inputs = [f.read_bytes() for f in sorted(corpus.iterdir()) if f.is_file()]
+        done = replay(inputs, args.out / "replay-mavlink")
+        summary["mavlink_replay"] = asdict(done)
+        log.info("mavlink corpus sent to a real usv-plant over UDP: %s", asdict(done))
+        ok = ok and done.plant_alive and done.answered == done.good_commands
+    (args.out / "summary.json").write_text(json.dumps(summary, indent=1))
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

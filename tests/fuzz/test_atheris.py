@@ -4,7 +4,8 @@
 
 (``make fuzz`` runs the campaign alone.) Each target, ``FUZZ_SECONDS`` under atheris: no crash
 (nothing raised past the error path, nothing good lost beside the bad: the targets assert it),
-its inputs counted (accepted and refused), and coverage reached.
+its inputs counted (accepted and refused), and coverage reached; then the MAVLink corpus it
+built sent by a client to a real ``usv-plant`` over UDP, which answers every good command.
 """
 
 from __future__ import annotations
@@ -32,7 +33,8 @@ def test_a_coverage_guided_campaign_of_every_target_finds_no_crash(tmp_path):
     out = Path(os.environ.get("FUZZ_OUT", tmp_path))
     argv = [sys.executable, "-m", "tests.fuzz.campaign", "--seconds", str(SECONDS)]
     subprocess.run([*argv, "--out", str(out)], check=False, timeout=len(TARGETS) * (SECONDS + 600))
-    summary = {o["target"]: o for o in json.loads((out / "summary.json").read_text())}
+    everything = json.loads((out / "summary.json").read_text())
+    summary = {o["target"]: o for o in everything["targets"]}
     assert set(summary) == set(TARGETS)
     for name, o in summary.items():
         assert o["crashes"] == [] and o["exit_code"] == 0, (name, o)
@@ -41,3 +43,7 @@ def test_a_coverage_guided_campaign_of_every_target_finds_no_crash(tmp_path):
         # the target counted what libFuzzer ran (its counts go out every STATS_EVERY inputs)
         assert o["executions"] - STATS_EVERY <= counts["executions"] <= o["executions"], o
         assert counts["accepted"] > 0 and counts["refused"] > 0, (name, counts)
+    # the MAVLink corpus through a real plant's socket: it lives, and answers every good command
+    sent = everything["mavlink_replay"]
+    assert sent["plant_alive"] and sent["answered"] == sent["good_commands"] > 0, sent
+    assert sent["plant_bad_data"] > 0, sent
