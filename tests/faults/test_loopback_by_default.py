@@ -22,12 +22,16 @@ from usv_sitl.processes import ManagedProcess
 from usv_wire.exposure import is_loopback
 
 log = logging.getLogger(__name__)
+#: Long enough that no run ends before the check (the launcher's at 40x: 2 minutes of wall)
+LONG = CALM.replace("duration_s = 600", "duration_s = 5000").replace(
+    "[1000.0, 0.0]]", "[20000.0, 0.0]]"
+)
 pytestmark = pytest.mark.skipif(not Netns.available(), reason="needs unshare -n (root)")
 
 
 def test_every_command_without_endpoints_listens_on_loopback_only(tmp_path):
     scenario = tmp_path / "calm.toml"
-    scenario.write_text(CALM)
+    scenario.write_text(LONG)
     py = [sys.executable, "-m"]
     sc = ["--scenario", str(scenario)]
     commands = {  # name: (argv, the protocols ss must show for it)
