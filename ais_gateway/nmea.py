@@ -84,6 +84,11 @@ def tag_time_s(tags: dict[str, str]) -> float | None:
     return value / 1000.0 if value > 1e11 else value
 
 
+def _digits(text: str) -> bool:
+    """ASCII digits only: ``str.isdigit`` takes "²" and "٣", which ``int`` refuses."""
+    return text.isascii() and text.isdigit()
+
+
 class AisDecoder:
     """Stateful decoder of one stream (its fragments are reassembled within the stream)."""
 
@@ -155,7 +160,7 @@ class AisDecoder:
                 self._reject("malformed", line)
             return []
         _, count_s, index_s, seq_id, channel, payload, fill_s = fields
-        if not (count_s.isdigit() and index_s.isdigit() and fill_s.isdigit()):
+        if not (_digits(count_s) and _digits(index_s) and _digits(fill_s)):
             self._reject("malformed", line)
             return []
         count, index, fill = int(count_s), int(index_s), int(fill_s)

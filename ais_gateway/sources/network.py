@@ -19,7 +19,7 @@ log = logging.getLogger(__name__)
 def parse_host_port(text: str) -> tuple[str, int]:
     """``HOST:PORT``; without a host, loopback (nothing listens beyond the machine unasked)."""
     host, sep, port = text.rpartition(":")
-    if not sep or not port.isdigit() or not 0 < int(port) < 65536:
+    if not sep or not (port.isascii() and port.isdigit()) or not 0 < int(port) < 65536:
         raise ValueError(f"{text}: expected HOST:PORT")
     return host or "127.0.0.1", int(port)
 

@@ -225,3 +225,17 @@ def test_a_mission_file_that_is_not_utf8_is_refused_with_a_message(tmp_path):
     path.write_bytes(WPL.encode() + b"\xb0\n")
     with pytest.raises(MissionError, match="not UTF-8 text"):
         from_qgc_wpl(path)
+
+
+def test_an_nmea_field_of_unicode_digits_is_refused_as_malformed():
+    from pyais.util import checksum
+
+    from ais_gateway.nmea import AisDecoder
+
+    # str.isdigit takes "²"; int() does not: it raised ValueError past the decoder (atheris,
+    # after 294,018 inputs; the checksum is over the ASCII form, as the decoder computes it)
+    body = "AIVDM,1,1,,A,15RTgt0PAso;90TKcjM8h6g208CQ,²"
+    line = f"!{body}*{checksum(body.encode('ascii', 'replace')):02X}"
+    decoder = AisDecoder("fuzz")
+    assert decoder.feed(line, 0.0) == []
+    assert decoder.counters["malformed"] == 1
