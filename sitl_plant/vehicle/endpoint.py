@@ -103,6 +103,8 @@ class VehicleEndpoint:
             return  # for another vehicle on a shared link
         handler = self._handlers.get(kind)
         if handler is None:
+            if kind.startswith("UNKNOWN_"):  # an id outside the dialect: one count for all of
+                kind = "UNKNOWN"  # them, or random ids from a stranger grow it without bound
             if kind not in self._ignored:
                 if self.unknown[kind] == 0:
                     log.info("ignoring %s on %s (not modelled)", kind, link.name)

@@ -1,8 +1,9 @@
 """A coverage-guided campaign: each target of ``targets.py`` under atheris for a time budget, one
 process each, and what came of it: executions, coverage (libFuzzer's ``cov``: code edges
 reached, ``ft``: features), the corpus kept, crashes (inputs libFuzzer wrote), and the
-target's own counts (accepted, refused by reason); then the MAVLink corpus sent by a real client
-to a real ``usv-plant`` over UDP (``replay.py``).
+target's own counts (accepted, refused by reason); then the MAVLink corpus, and ``MUTATED``
+datagrams mutated from it, sent by a real client to a real ``usv-plant`` over UDP
+(``replay.py``).
 
     .venv/bin/python -m tests.fuzz.campaign --seconds 300 --out fuzz-runs [TARGET ...]
 
@@ -16,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import random
 import re
 import subprocess
 import sys
@@ -23,13 +25,14 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from tests.fuzz.replay import replay
-from tests.fuzz.targets import TARGETS
+from tests.fuzz.targets import TARGETS, mutations
 
 log = logging.getLogger("fuzz")
 
 _STATUS = re.compile(
     r"^#(?P<execs>\d+)\s+(?P<what>\w+)\s+cov: (?P<cov>\d+) ft: (?P<ft>\d+) corp: (?P<corp>\d+)/"
 )
+MUTATED = 5000  # datagrams made from the MAVLink corpus for the real plant, besides the corpus
 _UNITS = re.compile(r"^stat::number_of_executed_units: (\d+)")
 
 
@@ -111,6 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     if "mavlink" in args.targets:  # the corpus it built, through a real plant's socket
         corpus = args.out / "corpus-mavlink"
         inputs = [f.read_bytes() for f in sorted(corpus.iterdir()) if f.is_file()]
+        inputs += mutations(inputs, MUTATED, random.Random(18))  # and more of the same kind
         done = replay(inputs, args.out / "replay-mavlink")
         summary["mavlink_replay"] = asdict(done)
         log.info("mavlink corpus sent to a real usv-plant over UDP: %s", asdict(done))

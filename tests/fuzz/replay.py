@@ -25,6 +25,7 @@ from usv_wire.mavlink_io import mavlink
 log = logging.getLogger("fuzz.replay")
 
 GOOD_EVERY = 25
+RETRIES = 3
 SET_GUIDED = (mavlink.MAV_CMD_DO_SET_MODE, 1, 15)
 
 
@@ -33,9 +34,22 @@ class Replay:
     inputs: int = 0
     good_commands: int = 0
     answered: int = 0
+    retries: int = 0  # good commands sent again (no answer within 10 s)
     plant_bad_data: int = 0
     plant_alive: bool = True
     wall_s: float = 0.0
+
+
+def _command(client: Client, out: Replay) -> int | None:
+    """The good command, sent again as a ground station does when no answer comes: a fuzzed
+    PARAM_REQUEST_LIST is answered with every parameter at once, and a burst of them fills
+    the client's socket buffer, where the answer to the command may be dropped."""
+    for _ in range(RETRIES):
+        try:
+            return client.command(*SET_GUIDED, timeout_s=10.0)
+        except TimeoutError:
+            out.retries += 1
+    return None
 
 
 def replay(inputs: list[bytes], folder: Path) -> Replay:
@@ -61,7 +75,7 @@ def replay(inputs: list[bytes], folder: Path) -> Replay:
             out.inputs += 1
             if i % GOOD_EVERY == 0 or i == len(inputs):
                 out.good_commands += 1
-                if client.command(*SET_GUIDED, timeout_s=30.0) == mavlink.MAV_RESULT_ACCEPTED:
+                if _command(client, out) == mavlink.MAV_RESULT_ACCEPTED:
                     out.answered += 1
             plant.check_alive()
     finally:

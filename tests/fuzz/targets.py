@@ -20,6 +20,7 @@ with each input: accepted, or refused and why. Used by the coverage-guided runs
 from __future__ import annotations
 
 import importlib
+import random
 from collections import Counter
 
 
@@ -74,3 +75,20 @@ def make(name: str, **kwargs: object) -> Target:
     target = getattr(importlib.import_module(module), cls)(**kwargs)
     assert isinstance(target, Target)
     return target
+
+
+def mutations(seeds: list[bytes], n: int, rng: random.Random) -> list[bytes]:
+    """``n`` inputs made from ``seeds`` by a few byte flips, insertions and deletions each."""
+    out = []
+    for _ in range(n):
+        data = bytearray(rng.choice(seeds))
+        for _ in range(rng.randint(1, 8)):
+            kind, at = rng.randrange(3), rng.randrange(len(data) + 1)
+            if kind == 0 and at < len(data):
+                data[at] = rng.randrange(256)
+            elif kind == 1:
+                data[at:at] = bytes(rng.randrange(256) for _ in range(rng.randint(1, 4)))
+            else:
+                del data[at : at + rng.randint(1, 16)]
+        out.append(bytes(data))
+    return out

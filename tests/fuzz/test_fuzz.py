@@ -239,3 +239,19 @@ def test_an_nmea_field_of_unicode_digits_is_refused_as_malformed():
     decoder = AisDecoder("fuzz")
     assert decoder.feed(line, 0.0) == []
     assert decoder.counters["malformed"] == 1
+
+
+def test_messages_of_ids_outside_the_dialect_are_one_count_not_one_each(bench):
+    # random ids from a stranger grew the endpoint's counter (and its log) without bound: one
+    # key and one log line per id (the MAVLink corpus, sent to a real plant by replay.py)
+    transport = Transport("udpout:127.0.0.1:9", 1, 1)
+    try:
+        for i in range(50):
+            payload = b"\x01\x02\x03"
+            header = bytes([0xFD, len(payload), 0, 0, i, 255, 190])
+            frame = header + (9_000_000 + i).to_bytes(3, "little") + payload + b"\x00\x00"
+            for msg in transport.feed(frame, datagram=True):
+                bench.endpoint.handle(bench.gcs.link, msg, bench.world.t_s)
+    finally:
+        transport.close()
+    assert dict(bench.endpoint.unknown) == {"UNKNOWN": 50}

@@ -10,26 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from tests.fuzz.targets import FILES, TARGETS, make
+from tests.fuzz.targets import FILES, TARGETS, make, mutations
 
 REGRESSIONS = Path(__file__).parent / "regressions"
 MUTATIONS = 60
-
-
-def mutations(seeds: list[bytes], n: int, rng: random.Random) -> list[bytes]:
-    out = []
-    for _ in range(n):
-        data = bytearray(rng.choice(seeds))
-        for _ in range(rng.randint(1, 8)):
-            kind, at = rng.randrange(3), rng.randrange(len(data) + 1)
-            if kind == 0 and at < len(data):
-                data[at] = rng.randrange(256)
-            elif kind == 1:
-                data[at:at] = bytes(rng.randrange(256) for _ in range(rng.randint(1, 4)))
-            else:
-                del data[at : at + rng.randint(1, 16)]
-        out.append(bytes(data))
-    return out
 
 
 @pytest.mark.parametrize("name", list(TARGETS))
