@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO
@@ -13,6 +14,8 @@ from pyais.util import checksum
 
 from ais_gateway.nmea import AisDecoder, Output
 from usv_wire import keys
+from usv_wire.geodesy import LocalFrame
+from usv_wire.plausibility import Plausibility
 from usv_wire.schemas import AisPosition, AisStatic, AisStatus, Codec, NmeaSample
 
 log = logging.getLogger(__name__)
@@ -44,8 +47,14 @@ class Gateway:
         self._next_status_t: float | None = None
         self.published = 0
         self.tap = tap
+        #: Zenoh samples put, by kind (nmea, position, static, status): ``published_<kind>``.
+        self.published_by: Counter[str] = Counter()
+        #: What the source itself counts (the sim: truth heard, sentences made and lost).
+        self.source_counters: Counter[str] = Counter()
+        #: Plausibility of positions (the frame: a tangent plane at the first report).
+        self.plausibility: Plausibility | None = None
 
-    def _put(self, key: str, payload: bytes) -> None:
+    def _put(self, kind: str, key: str, payload: bytes) -> None:
         if self.session is None:
             return
         publisher = self._publishers.get(key)
@@ -53,19 +62,50 @@ class Gateway:
             publisher = self._publishers[key] = self.session.declare_publisher(key)
         publisher.put(payload)
         self.published += 1
+        self.published_by[kind] += 1
 
     def publish(self, outputs: list[Output]) -> None:
         for out in outputs:
             if isinstance(out, NmeaSample):
-                self._put(keys.AIS_NMEA, Codec.encode(out))
+                self._put("nmea", keys.AIS_NMEA, Codec.encode(out))
                 if self.tap is not None:
                     self.tap(out)
                 if self._record is not None:
                     self._record.write(tagged_line(out))
             elif isinstance(out, AisPosition):
-                self._put(keys.ais_position(out.mmsi), Codec.encode(out))
+                if self._plausible(out):
+                    self._put("position", keys.ais_position(out.mmsi), Codec.encode(out))
             elif isinstance(out, AisStatic):
-                self._put(keys.ais_static(out.mmsi), Codec.encode(out))
+                self._put("static", keys.ais_static(out.mmsi), Codec.encode(out))
+
+    def _plausible(self, report: AisPosition) -> bool:
+        """Physics and MMSI checks (:mod:`usv_wire.plausibility`); refusals counted in
+        ``ais/status`` as ``implausible_<reason>``, the first of each reason logged."""
+        if self.plausibility is None:
+            self.plausibility = Plausibility(LocalFrame(report.lat_deg, report.lon_deg))
+        reason = self.plausibility.check(
+            mmsi=report.mmsi,
+            t_s=report.t_s,
+            lat_deg=report.lat_deg,
+            lon_deg=report.lon_deg,
+            sog_kn=report.sog_kn,
+            cog_deg=report.cog_deg,
+        )
+        if reason is None:
+            return True
+        if self.plausibility.counters[reason.value] == 1:
+            log.warning("position of %d not published: %s", report.mmsi, reason.value)
+        return False
+
+    def counters(self) -> dict[str, int]:
+        """The decoder's, the plausibility's (``implausible_<reason>``), what was published
+        (``published_<kind>``, this status message not yet among them) and the source's."""
+        merged = dict(self.decoder.counters)
+        if self.plausibility is not None:
+            merged.update({f"implausible_{k}": v for k, v in self.plausibility.counters.items()})
+        merged.update({f"published_{k}": v for k, v in self.published_by.items()})
+        merged.update(self.source_counters)
+        return dict(sorted(merged.items()))
 
     def line(self, text: str, t_s: float) -> None:
         """One received line at receive time ``t_s`` (Unix seconds, real or simulated)."""
@@ -83,9 +123,11 @@ class Gateway:
             self._next_status_t = now + self.status_period_s
 
     def report_status(self, t_s: float) -> None:
-        counters = dict(sorted(self.decoder.counters.items()))
+        counters = self.counters()
         log.info("%s: %s", self.decoder.source, " ".join(f"{k}={v}" for k, v in counters.items()))
-        self._put(keys.AIS_STATUS, Codec.encode(AisStatus(t_s, self.decoder.source, counters)))
+        self._put(
+            "status", keys.AIS_STATUS, Codec.encode(AisStatus(t_s, self.decoder.source, counters))
+        )
 
     def close(self, t_s: float) -> None:
         self.decoder.flush()

@@ -18,6 +18,7 @@ from usv_wire.nmea_udp import add_nmea_out_argument
 from usv_wire.process import StopFlag, configure_logging
 from usv_wire.scenario import Ais, Colav, ScenarioError, load
 from usv_wire.session import add_zenoh_arguments, zenoh_options
+from usv_wire.signing import Signing, load_key
 
 log = logging.getLogger("usv-autopilot")
 
@@ -33,6 +34,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "--mode", choices=["paper", "colregs", "none"], help="default: the scenario's"
     )
     parser.add_argument("--arm-timeout", type=float, default=60.0, metavar="S")
+    parser.add_argument(
+        "--signing-key",
+        metavar="FILE",
+        help="MAVLink 2 signing: sign every message with this key (64 hex digits or a "
+        "passphrase) and refuse the vehicle's frames not signed with it",
+    )
     parser.add_argument("--log-level", default="INFO")
     add_nmea_out_argument(parser, "the own ship's RMC, HDT and !AIVDO")
     add_zenoh_arguments(parser)
@@ -51,12 +58,15 @@ def main(argv: list[str] | None = None) -> int:
             frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
         elif args.mission:
             path = from_qgc_wpl(args.mission)
-    except (ScenarioError, MissionError, OSError) as exc:
+        zenoh = zenoh_options(args)
+        zenoh.config()  # refuses a plain listener beyond loopback
+        signing = Signing(load_key(args.signing_key)) if args.signing_key else None
+    except (ScenarioError, MissionError, OSError, ValueError) as exc:
         log.error("%s", exc)
         return 2
     stop = StopFlag()
     try:
-        link = VehicleLink(args.vehicle)
+        link = VehicleLink(args.vehicle, signing=signing)
         link.wait_heartbeat()
         speed = link.read_param("WP_SPEED")
         if path is None:
@@ -65,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise MissionError("the vehicle has no mission (fewer than two waypoints)")
         frame = frame or LocalFrame(*path[0])
         core = AutopilotCore(args.mmsi, path, speed, colav, frame, noise, args.mode)
-        with zenoh_options(args).open() as session:
+        with zenoh.open() as session:
             own_nmea = OwnShipFeed(args.mmsi, args.nmea_out) if args.nmea_out else None
             node = AutopilotNode(core, link, session, speed, own_nmea)
             node.take_command(args.arm_timeout)
@@ -76,11 +86,20 @@ def main(argv: list[str] | None = None) -> int:
             finally:
                 token.undeclare()
             log.info(
-                "stopped: %d ticks, %d setpoints, %d AIS reports; tracker %s",
+                "stopped: %d ticks, %d setpoints, %d decisions and %d tracks messages published, "
+                "%d AIS reports (of %d received, %d undecodable, refused %s); tracker %s, "
+                "%d tracks, %d reconnections",
                 node.stats.ticks,
                 node.stats.setpoints,
+                node.stats.decisions,
+                node.stats.tracks,
                 node.stats.reports,
+                node.stats.received,
+                node.stats.undecodable,
+                dict(node.plausibility.counters),
                 dict(core.tracker.counters),
+                len(core.tracker.tracks),
+                node.stats.reconnects,
             )
     except (LinkTimeout, CommandRejected, MissionError, OSError) as exc:
         log.error("%s", exc)

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from usv_wire.geodesy import LocalFrame
@@ -25,7 +26,10 @@ def from_scenario(scenario: Scenario, mmsi: int) -> list[tuple[float, float]]:
 
 def from_qgc_wpl(path: Path) -> list[tuple[float, float]]:
     """NAV_WAYPOINT items of a QGC WPL 110 file, home (item 0) included as the start."""
-    lines = path.read_text(encoding="utf-8").splitlines()
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except UnicodeDecodeError as exc:
+        raise MissionError(f"{path}: not UTF-8 text (byte {exc.start}): {exc.reason}") from exc
     if not lines or not lines[0].startswith("QGC WPL 110"):
         raise MissionError(f"{path}: not a QGC WPL 110 file (first line {lines[:1]})")
     points = []
@@ -40,6 +44,10 @@ def from_qgc_wpl(path: Path) -> list[tuple[float, float]]:
         except ValueError as exc:
             raise MissionError(f"{path}:{number}: {exc}") from exc
         if command == NAV_WAYPOINT:
+            if not (math.isfinite(lat) and -90.0 <= lat <= 90.0):
+                raise MissionError(f"{path}:{number}: latitude {fields[8]} is not one")
+            if not (math.isfinite(lon) and -180.0 <= lon <= 180.0):
+                raise MissionError(f"{path}:{number}: longitude {fields[9]} is not one")
             points.append((lat, lon))
     if len(points) < 2:
         raise MissionError(f"{path}: fewer than two waypoints")

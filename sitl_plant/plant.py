@@ -8,9 +8,11 @@ import selectors
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import zenoh
 
+from sitl_plant import checkpoint as checkpoints
 from sitl_plant.vehicle.endpoint import VehicleEndpoint
 from sitl_plant.vehicle.firmware import GUIDED_TIMEOUT_S
 from sitl_plant.vehicle.links import SnapshotSource, VehicleLinks
@@ -18,6 +20,7 @@ from sitl_plant.world import World
 from usv_wire import keys
 from usv_wire.scenario import Scenario
 from usv_wire.schemas import Codec
+from usv_wire.signing import Signing
 
 log = logging.getLogger(__name__)
 
@@ -29,6 +32,8 @@ MAX_LAG_WALL_S = 0.25  # further behind than this and the clock slips instead of
 COMPANION_LEAD_S = 1.0
 #: ...but never wait longer than this for it: a companion that hangs meets Rover's timeout.
 COMPANION_WAIT_WALL_S = 1.0
+#: How often the world is saved when asked to (``--checkpoint``), in wall seconds.
+CHECKPOINT_PERIOD_WALL_S = 0.25
 
 
 @dataclass
@@ -56,8 +61,14 @@ class Plant:
         mavlink_urls: dict[int, list[str]],
         session: zenoh.Session | None,
         speedup: float,
+        signing_key: bytes | None = None,
+        checkpoint: Path | None = None,
     ) -> None:
-        self.world = World(scenario)
+        resumed = checkpoints.load(checkpoint, scenario.name) if checkpoint else None
+        self.world = resumed or World(scenario)
+        self.resumed = resumed is not None
+        self.checkpoint = checkpoint
+        self._next_checkpoint_wall = 0.0
         self.speedup = speedup
         self.session = session
         self.endpoints: list[VehicleEndpoint] = []
@@ -66,7 +77,10 @@ class Plant:
             if vessel.firmware is None:
                 continue
             endpoint = VehicleEndpoint(
-                vessel.firmware, vessel.system_id, SnapshotSource(self.world, vessel)
+                vessel.firmware,
+                vessel.system_id,
+                SnapshotSource(self.world, vessel),
+                Signing(signing_key),
             )
             self.endpoints.append(endpoint)
             self.links.append(VehicleLinks(endpoint, mavlink_urls.get(vessel.mmsi, [])))
@@ -101,6 +115,13 @@ class Plant:
         for endpoint in self.endpoints:
             endpoint.tick(t)
 
+    def save_checkpoint(self, now_wall: float, force: bool = False) -> None:
+        """Every ``CHECKPOINT_PERIOD_WALL_S`` (and at the end): what a restarted plant resumes."""
+        if self.checkpoint is None or not (force or now_wall >= self._next_checkpoint_wall):
+            return
+        checkpoints.save(self.world, self.checkpoint)
+        self._next_checkpoint_wall = now_wall + CHECKPOINT_PERIOD_WALL_S
+
     def poll_links(self) -> None:
         t = self.world.t_s
         for links in self.links:
@@ -125,11 +146,11 @@ class Plant:
         companion's last setpoint (waiting up to ``COMPANION_WAIT_WALL_S`` of wall time for
         it; one that stays silent longer meets Rover's own timeout).
         """
-        if wait_for_companion:
+        if wait_for_companion and not self.resumed:
             self.world.conn_own_ships_by_hand()
         self.publish_truth()
         rate = 1.0 if wait_for_companion and not self._all_armed() else self.speedup
-        wall0 = time.monotonic()
+        wall0 = started = time.monotonic()  # wall0 moves (a wait, arming); started does not
         sim0 = self.world.t_s
         last_report = wall0
         report_sim = sim0
@@ -158,6 +179,7 @@ class Plant:
                 if duration_s is not None and self.world.t_s >= duration_s - 1e-9:
                     break
             self.poll_links()
+            self.save_checkpoint(now)
             if now - last_report >= REPORT_PERIOD_WALL_S:
                 ratio = (self.world.t_s - report_sim) / (now - last_report)
                 waits = self.stats.companion_waits - report_waits
@@ -178,8 +200,9 @@ class Plant:
             timeout = max(0.0, next_step_wall - time.monotonic())
             if timeout > 0:
                 self._wait(timeout)
+        self.save_checkpoint(time.monotonic(), force=True)
         self.stats.sim_s = self.world.t_s
-        self.stats.wall_s = time.monotonic() - wall0
+        self.stats.wall_s = time.monotonic() - started
         return self.stats
 
     def _companion_behind(self, now_wall: float) -> bool:

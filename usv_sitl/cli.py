@@ -3,9 +3,11 @@ record it, score it, draw it."""
 
 from __future__ import annotations
 
+import _thread
 import argparse
 import json
 import logging
+import signal
 import sys
 from pathlib import Path
 
@@ -15,7 +17,7 @@ from usv_sitl.falsify import command as falsify
 from usv_sitl.judge import standard
 from usv_sitl.processes import ProcessDied
 from usv_sitl.view import command as view_command
-from usv_wire.process import configure_logging
+from usv_wire.process import configure_logging, watch_parent
 from usv_wire.scenario import Judge, ScenarioError, load
 
 log = logging.getLogger("usv-sitl")
@@ -31,6 +33,18 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--mode", choices=command.MODES)
     p.add_argument("--speedup", type=float, default=launcher.DEFAULT_SPEEDUP)
     attachments.add_arguments(p)
+    p.add_argument(
+        "--supervise",
+        action="store_true",
+        help="restart a process that dies and record the fault in faults.jsonl "
+        "(default: a death ends the run)",
+    )
+    p.add_argument(
+        "--signing",
+        action="store_true",
+        help="MAVLink 2 signing between the autopilot and the vehicle, a fresh key "
+        "per run (signing.key in the run folder)",
+    )
     command.add_parsers(sub)
     falsify.add_parser(sub)
     for name in ("score", "report"):
@@ -99,6 +113,10 @@ def _print_summary(folder: Path, summary: dict) -> None:
     sys.stdout.write("\n".join(summary_lines(folder, summary)) + "\n")
 
 
+def _interrupted(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     configure_logging(args.log_level)
@@ -133,12 +151,28 @@ def main(argv: list[str] | None = None) -> int:
     if not args.speedup > 0:
         log.error("--speedup: must be positive")
         return 2
+    # SIGTERM, or the process that started this one gone, stops the run as Ctrl-C does: the
+    # launcher's finally stops its three processes (they are in process groups of their own)
+    signal.signal(signal.SIGTERM, _interrupted)
+    watch_parent(_thread.interrupt_main, grace_s=60.0)
     try:
         extras = attachments.from_args(args)
-        outcome = launcher.run(scenario, args.scenario, out, args.speedup, mode, extras)
+        outcome = launcher.run(
+            scenario,
+            args.scenario,
+            out,
+            args.speedup,
+            mode,
+            extras,
+            supervise=args.supervise,
+            signing=args.signing,
+        )
     except (ProcessDied, TimeoutError) as exc:
         log.error("run failed: %s", exc)
         return 1
+    except KeyboardInterrupt:
+        log.error("run interrupted: its processes are stopped")
+        return 130
     log.info("%.0f s of sim time in %.0f s of wall time", outcome.sim_s, outcome.wall_s)
     _print_summary(out, outcome.summary)
     (out / "outcome.json").write_text(

@@ -25,6 +25,7 @@ from pathlib import Path
 import zenoh
 
 from usv_sitl import record, report, scoring
+from usv_sitl import supervise as guard
 from usv_sitl.attachments import Attachments
 from usv_sitl.processes import ManagedProcess, ProcessDied, free_port, free_udp_port
 from usv_wire import keys
@@ -138,6 +139,9 @@ def run(
     speedup: float,
     mode: str | None,
     attachments: Attachments | None = None,
+    *,
+    supervise: bool = False,
+    signing: bool = False,
 ) -> RunOutcome:
     attachments = attachments or Attachments()
     out.mkdir(parents=True, exist_ok=True)
@@ -212,6 +216,7 @@ def run(
             *attachments.nmea_args(),
         ]
         tokens[name] = keys.alive("autopilot", str(mmsi))
+    guard.harden(commands, out, supervise=supervise, signing=signing)
     commands["usv-plant"] += attachments.plant_args()
     commands["usv-ais"] += attachments.nmea_args()
     view_port = attachments.view_port or free_port()
@@ -220,25 +225,29 @@ def run(
     (out / "ais.nmea").unlink(missing_ok=True)
     recorder = _Recorder(out, scenario, tlog_port)
     procs: list[ManagedProcess] = []
+    view: ManagedProcess | None = None
     wall0 = time.monotonic()
     with ZenohOptions(listen=(hub,)).open() as session:
         subscribers = recorder.attach(session)
+        keeper = guard.keeper(supervise, out, commands, tokens, session, lambda: recorder.sim_s)
         try:
             if attachments.view:  # first, so that it sees the run from its start
-                procs.append(ManagedProcess("usv-sitl-view", view_argv, out / "usv-sitl-view.log"))
-                procs[0].wait_until(
-                    _alive(session, keys.alive("view", str(view_port))), 60, "ready"
-                )
+                view = ManagedProcess("usv-sitl-view", view_argv, out / "usv-sitl-view.log")
+                view.wait_until(_alive(session, keys.alive("view", str(view_port))), 60, "ready")
                 log.info("view: http://%s:%d/", attachments.view_host, view_port)
                 wall0 = time.monotonic()  # the run's wall time as without it
-            for name, argv in commands.items():  # all at once; each waits for what it needs
-                procs.append(ManagedProcess(name, argv, out / f"{name}.log"))
-            for proc in procs[1 if attachments.view else 0 :]:
+            if keeper is not None:
+                procs = keeper.start_all()
+            for name, argv in commands.items() if keeper is None else ():
+                procs.append(ManagedProcess(name, argv, out / f"{name}.log"))  # all at once
+            for proc in procs:
                 proc.wait_until(_alive(session, tokens[proc.name]), 60.0, "ready")
                 log.info("%s ready", proc.name)
-            _supervise(scenario, speedup, recorder, procs, wall0)
+            _supervise(scenario, speedup, recorder, procs, wall0, keeper)
         finally:
-            for proc in reversed(procs):
+            if keeper is not None:
+                keeper.stop_all()
+            for proc in [*reversed(procs), *([view] if view is not None else [])]:
                 code = proc.stop()
                 log.debug("%s exited with %d", proc.name, code)
             for sub in subscribers:
@@ -255,11 +264,14 @@ def _supervise(
     recorder: _Recorder,
     procs: list[ManagedProcess],
     wall0: float,
+    keeper: guard.Supervisor | None = None,
 ) -> None:
     deadline = wall0 + 60.0 + 3.0 * scenario.duration_s / speedup
     next_status = time.monotonic()
     while not recorder.finished and recorder.sim_s < scenario.duration_s:
-        for proc in procs:
+        if keeper is not None:
+            keeper.poll()  # restarts the dead (--supervise), records the fault
+        for proc in procs if keeper is None else ():
             proc.check_alive()
         recorder.pump_mavlink()
         now = time.monotonic()
