@@ -37,7 +37,7 @@ chromium:
 		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; }
 
 bench: $(VENV)/.installed
-	$(BIN)/python -m benchmarks
+	$(BIN)/usv-sitl bench --json benchmarks/results/bench.json
 
 # Coverage-guided fuzzing (atheris) of the four readers of outside input, FUZZ_SECONDS each;
 # the corpus and any crash input are kept in fuzz-runs/ (tests/fuzz/campaign.py)

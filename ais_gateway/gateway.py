@@ -9,6 +9,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
+import msgspec
 import zenoh
 from pyais.util import checksum
 
@@ -108,8 +109,15 @@ class Gateway:
         return dict(sorted(merged.items()))
 
     def line(self, text: str, t_s: float) -> None:
-        """One received line at receive time ``t_s`` (Unix seconds, real or simulated)."""
-        self.publish(self.decoder.feed(text, t_s))
+        """One received line at receive time ``t_s`` (Unix seconds, real or simulated); each
+        report it completes is stamped with the wall-clock time it entered (for the latency
+        to the setpoint decided with it)."""
+        entered = time.time()
+        outputs = [
+            msgspec.structs.replace(o, stamp_s=entered) if isinstance(o, AisPosition) else o
+            for o in self.decoder.feed(text, t_s)
+        ]
+        self.publish(outputs)
         self.tick(t_s)
 
     def tick(self, t_s: float) -> None:

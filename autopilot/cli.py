@@ -40,6 +40,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="MAVLink 2 signing: sign every message with this key (64 hex digits or a "
         "passphrase) and refuse the vehicle's frames not signed with it",
     )
+    parser.add_argument(
+        "--latency-log",
+        type=Path,
+        metavar="FILE",
+        help="write the AIS-to-setpoint latency (n, p50, p99, max in ms) here as JSON at stop",
+    )
     parser.add_argument("--log-level", default="INFO")
     add_nmea_out_argument(parser, "the own ship's RMC, HDT and !AIVDO")
     add_zenoh_arguments(parser)
@@ -85,10 +91,12 @@ def main(argv: list[str] | None = None) -> int:
                 node.run(stop)
             finally:
                 token.undeclare()
+                if args.latency_log:
+                    node.latency.write(args.latency_log)
             log.info(
                 "stopped: %d ticks, %d setpoints, %d decisions and %d tracks messages published, "
                 "%d AIS reports (of %d received, %d undecodable, refused %s); tracker %s, "
-                "%d tracks, %d reconnections",
+                "%d tracks, %d reconnections; AIS to setpoint %s",
                 node.stats.ticks,
                 node.stats.setpoints,
                 node.stats.decisions,
@@ -100,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
                 dict(core.tracker.counters),
                 len(core.tracker.tracks),
                 node.stats.reconnects,
+                node.latency.summary(),
             )
     except (LinkTimeout, CommandRejected, MissionError, OSError) as exc:
         log.error("%s", exc)

@@ -28,6 +28,7 @@ import zenoh
 
 from autopilot.core import AutopilotCore, OwnFix, decision_changed
 from autopilot.helm.command import Command
+from autopilot.latency import Latency
 from autopilot.link import GUIDED, HOLD, VehicleLink
 from autopilot.own_nmea import OwnShipFeed
 from autopilot.picture import picture
@@ -77,6 +78,7 @@ class AutopilotNode:
         self.session = session
         self.speed = speed_m_s
         self.stats = NodeStats()
+        self.latency = Latency()
         self._reports = session.declare_subscriber(
             keys.AIS_POSITION_ALL, zenoh.handlers.FifoChannel(10_000)
         )
@@ -149,6 +151,8 @@ class AutopilotNode:
                 self.stats.undecodable += 1
             elif self._plausible(report):
                 self.core.on_report(report)
+                if report.stamp_s is not None:
+                    self.latency.entered(report.stamp_s)
                 n += 1
         self.stats.reports += n
         if n:
@@ -224,6 +228,7 @@ class AutopilotNode:
             else:
                 self.link.send_course_speed(math.degrees(command.course_rad), command.speed_m_s)
                 self.stats.setpoints += 1
+                self.latency.left(time.time())
         self._publish(now, command, fix)
 
     def _publish(self, now: float, command: Command, fix: OwnFix) -> None:

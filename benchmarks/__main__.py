@@ -6,7 +6,19 @@ import argparse
 import importlib
 import logging
 
-SUITES = ["plant", "ais", "tracking", "batch", "path", "scenarios", "repeatability", "view"]
+SUITES = [
+    "plant",
+    "ais",
+    "tracking",
+    "batch",
+    "path",
+    "scenarios",
+    "repeatability",
+    "view",
+    "ticks",
+    "latency",
+    "memory",
+]
 
 
 def main() -> None:

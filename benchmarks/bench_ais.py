@@ -40,6 +40,28 @@ def best_of(repeats: int, run: Callable[[], None]) -> float:
     return best
 
 
+def measure(repeat: int = REPEAT) -> dict[str, float]:
+    """Sentences per second of pyais's bare decode and of the gateway, best of 3."""
+    lines = sentences() * repeat
+    n = len(lines)
+
+    def bare() -> None:
+        for line in lines:
+            decode(line)
+
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    with ZenohOptions(listen=(endpoint,)).open() as session:
+        gateway = Gateway("bench", session, status_period_s=1e12)
+
+        def ours() -> None:
+            for i, line in enumerate(lines):
+                gateway.line(line, float(i))
+
+        bare_s = best_of(3, bare)
+        ours_s = best_of(3, ours)
+    return {"sentences_per_s": n / ours_s, "pyais_sentences_per_s": n / bare_s, "sentences": n}
+
+
 def main() -> None:
     lines = sentences() * REPEAT
     n = len(lines)

@@ -55,9 +55,12 @@ def pytest_configure(config: pytest.Config) -> None:
 
 @pytest.fixture(autouse=True)
 def no_process_left_behind():
-    """Fails a test (at teardown) that leaves a process running, after killing it."""
+    """Fails a test (at teardown) that leaves a process running, after killing it. What ran
+    before the test began (a module fixture's processes, shared by its tests) is not the
+    test's: the fixture stops it, and the session's end checks that it did."""
+    before = {p.pid for p in leftovers.descendants()}
     yield
-    left = leftovers.sweep(LEFTOVER_GRACE_S)
+    left = leftovers.sweep(LEFTOVER_GRACE_S, exclude=before)
     if left:
         pytest.fail(
             f"{len(left)} process(es) left running {LEFTOVER_GRACE_S:.0f} s after the test "

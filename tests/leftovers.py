@@ -93,11 +93,14 @@ def descendants(root: int | None = None) -> list[Proc]:
     return found
 
 
-def survivors(grace_s: float, root: int | None = None) -> list[Proc]:
-    """Descendants still running after up to ``grace_s`` (a process winding down may go)."""
+def survivors(
+    grace_s: float, root: int | None = None, exclude: frozenset[int] | set[int] = frozenset()
+) -> list[Proc]:
+    """Descendants (but those in ``exclude``) still running after up to ``grace_s`` (a process
+    winding down may go)."""
     deadline = time.monotonic() + grace_s
     while True:
-        left = descendants(root)
+        left = [p for p in descendants(root) if p.pid not in exclude]
         if not left or time.monotonic() >= deadline:
             return left
         time.sleep(0.1)
@@ -122,9 +125,10 @@ def _alive(pid: int) -> bool:
     return p is not None and p.state not in ("Z", "X")
 
 
-def sweep(grace_s: float) -> list[Proc]:
-    """Kill what is left below this process after ``grace_s``; returns what was left."""
-    left = survivors(grace_s)
+def sweep(grace_s: float, exclude: frozenset[int] | set[int] = frozenset()) -> list[Proc]:
+    """Kill what is left below this process (but ``exclude``) after ``grace_s``; returns what
+    was left."""
+    left = survivors(grace_s, exclude=exclude)
     if left:
         log.error("left running: %s", "; ".join(str(p) for p in left))
         kill(left)

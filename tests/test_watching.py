@@ -40,9 +40,9 @@ from usv_wire.geodesy import LocalFrame
 OWN, MEETING, ABEAM = 999000001, 211000101, 211000102
 START_UNIX_S = 1780300800.0  # the scenario's start_utc, 2026-06-01 08:00:00 UTC
 KN = 1852.0 / 3600.0
-# The ship met head-on comes into the autopilot's range (8 km) at t = 200 s and is a risk at
-# once; the run ends at 380 s, before she is past. Exact AIS (no noise) so that the feed
-# can be held to the truth within the AIS resolution.
+# The ship met head-on comes into the autopilot's detection range (13 km) at t = 200 s and is
+# a risk 40 s later (TCPA 21 min); the run ends at 380 s, before she is past. Exact AIS (no
+# noise) so that the feed can be held to the truth within the AIS resolution.
 SCENARIO = """
 name = "watching"
 duration_s = 380
@@ -58,7 +58,7 @@ waypoints_m = [[0.0, 0.0], [6000.0, 0.0]]
 [[targets]]
 mmsi = 211000101
 name = "MEETING"
-position_m = [10000.0, 30.0]
+position_m = [15000.0, 30.0]
 heading_deg = 180.0
 speed_m_s = 5.0
 [[targets]]

@@ -55,6 +55,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--scenario", type=Path, help="its [judge] values instead of the defaults")
     p.add_argument("--json", action="store_true", help="as JSON")
     view_command.add_parsers(sub)
+    p = sub.add_parser("bench", help="the speed figures, each beside its baseline (benchmarks/)")
+    p.add_argument("--quick", action="store_true", help="smaller sizes: minutes, not an hour")
+    p.add_argument("--json", type=Path, metavar="FILE", help="also write the figures here")
     return parser.parse_args(argv)
 
 
@@ -122,6 +125,10 @@ def main(argv: list[str] | None = None) -> int:
     configure_logging(args.log_level)
     if args.command in view_command.COMMANDS:
         return view_command.main(args)
+    if args.command == "bench":
+        from benchmarks import suite  # the benchmarks are only needed here
+
+        return suite.main(["--quick"] * args.quick + (["--json", str(args.json)] * bool(args.json)))
     if args.command == "judge":
         try:
             return _standard(args)

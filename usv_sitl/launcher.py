@@ -213,6 +213,8 @@ def run(
             str(scenario_path),
             *zen,
             *(["--mode", mode] if mode else []),
+            "--latency-log",
+            str(out / f"latency-{mmsi}.json"),
             *attachments.nmea_args(),
         ]
         tokens[name] = keys.alive("autopilot", str(mmsi))

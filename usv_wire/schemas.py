@@ -68,6 +68,9 @@ class AisPosition(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
     accuracy: bool
     utc_second: int | None
     source: str
+    #: Wall-clock time (Unix s) the line that completed the report entered the gateway: the
+    #: start of the AIS-to-setpoint latency the autopilot measures (None from other sources).
+    stamp_s: float | None = None
 
 
 class AisStatic(msgspec.Struct, frozen=True, forbid_unknown_fields=True):
