@@ -1,6 +1,6 @@
 """The soak of issue 18: one simulated hour at speedup with 200 ships through the three real
 processes; each one's memory grows by under 5 % (peak RSS late against peak RSS early, after a
-warm-up), and every counter agrees with the others. Under ``slow`` (about 15 minutes: 5x asked,
+warm-up), and every counter agrees with the others. Under ``slow`` (12 to 15 minutes: 5x asked,
 the plant held to the autopilot's pace, which 200 tracks slow to about 4x on 2 busy cores;
 at 10x the gateway fell behind the truth stream and its queue grew, 120 to 298 MB in 200 s):
 
