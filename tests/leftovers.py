@@ -29,6 +29,9 @@ from pathlib import Path
 log = logging.getLogger(__name__)
 
 PR_SET_CHILD_SUBREAPER = 36
+#: The interpreter's own helpers, which live as long as the test session by design (a Dask
+#: LocalCluster's process pool starts multiprocessing's resource tracker once per session).
+SESSION_HELPERS = ("multiprocessing.resource_tracker", "multiprocessing.forkserver")
 
 
 @dataclass(frozen=True)
@@ -96,11 +99,15 @@ def descendants(root: int | None = None) -> list[Proc]:
 def survivors(
     grace_s: float, root: int | None = None, exclude: frozenset[int] | set[int] = frozenset()
 ) -> list[Proc]:
-    """Descendants (but those in ``exclude``) still running after up to ``grace_s`` (a process
-    winding down may go)."""
+    """Descendants (but those in ``exclude`` and the session's helpers) still running after up
+    to ``grace_s`` (a process winding down may go)."""
     deadline = time.monotonic() + grace_s
     while True:
-        left = [p for p in descendants(root) if p.pid not in exclude]
+        left = [
+            p
+            for p in descendants(root)
+            if p.pid not in exclude and not any(h in p.args for h in SESSION_HELPERS)
+        ]
         if not left or time.monotonic() >= deadline:
             return left
         time.sleep(0.1)
