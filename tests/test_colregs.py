@@ -3,6 +3,7 @@ encounter book (hysteresis, past and clear, a situation classified again on a se
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -173,6 +174,32 @@ def test_a_ship_just_abeam_is_not_yet_past():
     assert 7 not in book.update(201.0, (0.0, 0.0), NORTH, planned, {7: well})  # CLEAR_S on
 
 
+def test_an_overtaker_well_wide_and_drawing_away_is_past_though_abaft_the_beam():
+    """Overtaken by a ship at 10 m/s from 3 km astern, 400 m to port; she then sheers away on
+    315. At (-1300, -1200), 1.2 km off the own course line (over twice the 500 m safe distance)
+    and making (7.07, -7.07) against the own (5, 0), she is still abaft the beam and gaining,
+    but the range is opening (r.w = -1300 x 2.07 + -1200 x -7.07 > 0): past and clear after a
+    minute on end. Only 600 m off the line (at (-1300, -600)) she is not."""
+    planned = (5.0, 0.0)
+
+    def overtaker(north_m: float, east_m: float, course_deg: float):
+        target = Target(7, est((north_m, east_m), course_deg, 10.0), None, 80.0)
+        return contact(OWN, NORTH, target, 500.0, 4.0, 100.0)
+
+    book = EncounterBook(Colav())
+    (e,) = book.update(
+        0.0, (0.0, 0.0), NORTH, planned, {7: overtaker(-3000.0, -400.0, 0.0)}
+    ).values()
+    assert e.situation is Situation.OVERTAKEN
+    near = overtaker(-1300.0, -600.0, 315.0)
+    assert near.now.tcpa_s < 0.0
+    for t in (100.0, 200.0):
+        assert 7 in book.update(t, (0.0, 0.0), NORTH, planned, {7: near})
+    wide = overtaker(-1300.0, -1200.0, 315.0)
+    assert 7 in book.update(300.0, (0.0, 0.0), NORTH, planned, {7: wide})
+    assert 7 not in book.update(361.0, (0.0, 0.0), NORTH, planned, {7: wide})  # CLEAR_S on
+
+
 def test_a_situation_classified_on_an_unsettled_course_is_classified_again():
     """While the boat is still turning onto her course the planned course stands for it; once
     settled, the situation is made again (the old planner latched 'crossing-stand-on' for a
@@ -193,3 +220,20 @@ def test_a_situation_classified_on_an_unsettled_course_is_classified_again():
         assert first.provisional
     settled = book.update(5.0, own_ne, NORTH, (5.0, 0.0), {7: ship})
     assert settled[7].situation is Situation.HEAD_ON and not settled[7].provisional
+
+
+def test_a_ship_at_anchor_on_a_fresh_track_is_an_obstacle_until_her_motion_is_beyond_doubt():
+    """At anchor, 2 km fine on the starboard bow, a first report swinging her at 0.61 m/s on
+    270 (above the 2 x 0.5 kn = 0.514 m/s a ship at anchor may make). A fresh track's velocity
+    sigma of 0.1 m/s (P_vv = 0.01 I) leaves 0.61 - 0.2 = 0.41 m/s beyond doubt: an obstacle,
+    not a crossing ship to give way to. Settled at 0.01 m/s (P_vv = 1e-4 I), 0.59 m/s is beyond
+    doubt: her motion counts, and she is a crossing ship from starboard."""
+    ne = place(20.0, 2000.0)
+
+    def anchored(velocity_var: float) -> Situation:
+        e = dataclasses.replace(est(ne, 270.0, 0.61), velocity_cov=np.eye(2) * velocity_var)
+        c = contact(OWN, NORTH, Target(7, e, 1, 80.0), 500.0, 4.0, 100.0)
+        return classify(c, 5.0, 15.0, 0.5)
+
+    assert anchored(0.01) is Situation.OBSTACLE
+    assert anchored(1e-4) is Situation.CROSSING_GIVE_WAY

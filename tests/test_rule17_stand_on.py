@@ -109,3 +109,27 @@ def test_a_course_left_to_give_way_to_another_ship_is_kept_until_the_ship_stood_
     back = [c for t, c in run.commands if t > made[0] + 60.0 and abs(turned(c)) < 5.0]
     assert back, "never back on the path's course"
     assert run.min_separation(1) > 500.0 and run.min_separation(2) > 500.0
+
+
+def test_a_stand_on_action_never_sails_in_company_with_the_ship_it_is_for():
+    """A ship from port on 078 at 4.8 m/s holds on for a collision point 3.5 km ahead at t =
+    665 s (a sampled encounter). The USV, at 5 m/s, must act under 17(a)(ii), to starboard
+    (17(c)), and hold the action until she is past. Steadied on about 080, her relative speed is
+    under 0.3 m/s: the two sail in company, 1 km apart, she never gets past, and the USV, held to
+    the action, is led 6 km off her path. Every course the action holds must leave them at least
+    half the planned speed apart (2.5 m/s, worked here from the two velocities), and the USV
+    must be back within 2 km of her path."""
+    her_course, her_speed = 78.044, 4.805
+    run = simulate([Ship(1, 2643.44, -3317.39, const(her_course), const(her_speed))], 1800)
+    acting = [c for _, c in run.commands if c.behaviour == "stand-on-act-starboard"]
+    assert acting and all(turned(c) > 0.0 for c in acting)
+    her = (
+        her_speed * math.cos(math.radians(her_course)),
+        her_speed * math.sin(math.radians(her_course)),
+    )
+    for c in acting:
+        vn = c.speed_m_s * math.cos(c.course_rad) - her[0]
+        ve = c.speed_m_s * math.sin(c.course_rad) - her[1]
+        assert math.hypot(vn, ve) >= 2.5, (math.degrees(c.course_rad), c.reason)
+    assert max(abs(e) for _, _, e, _ in run.own) < 2000.0
+    assert run.min_separation(1) > 500.0

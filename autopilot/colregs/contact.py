@@ -102,10 +102,20 @@ class Contact:
 
     def stationary(self, stationary_kn: float) -> bool:
         """Stopped, or at anchor, moored or aground and not making more than twice that speed
-        (a status a ship under way forgot to change is no reason to ignore her motion)."""
-        if self.nav_status in FIXED and self.speed_m_s <= 2.0 * stationary_kn * KN:
-            return True
+        beyond doubt (two sigmas of the track's speed: a ship swinging at her anchor reports a
+        knot now and then, and a fresh track has only that report to go by; a status a ship
+        under way forgot to change is no reason to ignore her motion)."""
+        if self.nav_status in FIXED:
+            beyond_doubt = self.speed_m_s - 2.0 * self.speed_sigma_m_s
+            if beyond_doubt <= 2.0 * stationary_kn * KN:
+                return True
         return self.speed_m_s < stationary_kn * KN
+
+    @property
+    def speed_sigma_m_s(self) -> float:
+        """The track's velocity sigma (largest eigenvalue of ``P_vv``)."""
+        v00, v01, v11 = self.spread[6:]
+        return math.sqrt(max(0.5 * (v00 + v11) + math.hypot(0.5 * (v00 - v11), v01), 0.0))
 
     @property
     def special(self) -> bool:

@@ -10,7 +10,8 @@ clear, with what the own ship has done about her so far.
   Motion`); one classified while the own course was not settled is classified again, once, when
   it is; in doubt (rule 14(c)) a meeting is head-on.
 * Past and clear: the range opening beyond the safe distance with one ship abaft the other's
-  beam (the overtaking ship forward of the overtaken one's) and the way back to the path no
+  beam (the overtaking ship forward of the overtaken one's, or an overtaker of the own ship
+  well off to one side) and the way back to the path no
   risk with her, for ``CLEAR_S`` on end; after it, a new encounter with the same ship needs a
   passing distance inside :func:`reclear_m` for ``RECLEAR_S``.
 """
@@ -32,6 +33,9 @@ PAST_S = 30.0  # the CPA this far behind on the motion now before she counts as 
 #: distance for this long (hysteresis: the turn back to the path must not re-open it).
 RECLEAR_S = 120.0
 OPENING_M_S = 0.1  # slower relative motion than this is not opening
+#: An overtaker this many safe distances off the own course line, the range opening, is past
+#: and clear of the own ship overtaken, though abaft her beam (as the judge reads 13(d)).
+ABEAM_CLEAR = 2.0
 STOPPED_KN = 1.0
 STOPPED_S = 20.0
 KN = 1852.0 / 3600.0
@@ -175,8 +179,9 @@ class EncounterBook:
         if e.situation is Situation.OVERTAKING:  # 13(d): finally past: apart, and ahead of her
             past = apart and c.range_m * math.cos(math.radians(c.beta_o_deg)) >= c.safe_m
         elif e.situation is Situation.OVERTAKEN:  # she is apart, ahead, or no longer gaining
-            gaining = c.speed_m_s > motion.speed_m_s
-            past = apart and (forward_of_beam(c.beta_t_deg) or not gaining)
+            gaining = c.speed_m_s > motion.speed_m_s  # (or well off to one side, drawing away)
+            wide = c.range_m * abs(math.sin(math.radians(c.beta_t_deg))) >= ABEAM_CLEAR * c.safe_m
+            past = apart and (forward_of_beam(c.beta_t_deg) or not gaining or wide)
         else:
             past = not forward_of_beam(c.beta_t_deg) or not forward_of_beam(c.beta_o_deg)
         return opening and past

@@ -9,7 +9,8 @@ once the give-way vessel has left it too late: within ``act_tcpa_s`` of the CPA 
 distance is still under ``act_dcpa_m``; act at once (17(b)) inside ``extremis_dcpa_m`` within
 ``extremis_tcpa_s``, whatever she is doing. Once acting, the own ship goes on acting until the
 ship is past and clear: a substantial alteration (``min_alteration_deg``) or a speed reduction,
-held, never to port for a ship crossing from port (17(c)).
+held, never to port for a ship crossing from port (17(c)), and not one that sails in company
+with her (:func:`in_company`).
 
 Per ship it remembers its sub-mode (:class:`Mode`: keeping, or acting under 17(a)(ii) or 17(b)),
 the course and speed it keeps, and the action once made (side, largest alteration)."""
@@ -43,6 +44,22 @@ KEEP_COURSE_RAD = math.radians(1.0)
 KEEP_SPEED_FRACTION = 0.05
 SIDE_TOLERANCE_RAD = math.radians(2.0)
 HOLD_TOLERANCE_RAD = math.radians(2.0)
+#: An action that leaves the two ships sailing in company (their relative speed under
+#: ``COMPANY_FRACTION`` of the planned speed) costs up to this: it never brings her past, and
+#: the own ship, held to it until she is, is led away from her path alongside her (a turn onto
+#: a port crosser's course kept her 1 km off on her bow for 15 min, 5 km off the path).
+COMPANY_WEIGHT = 1.0
+COMPANY_FRACTION = 0.5
+
+
+def in_company(
+    own_v: tuple[np.ndarray, np.ndarray], her_v: tuple[float, float], ctx: HelmContext
+) -> np.ndarray:
+    """0 for a candidate that leaves her at a relative speed of at least ``COMPANY_FRACTION``
+    of the planned speed, rising to 1 as the relative speed falls to nothing."""
+    relative = np.hypot(own_v[0] - her_v[0], own_v[1] - her_v[1])
+    reference = COMPANY_FRACTION * max(ctx.planned_speed_m_s, 0.1)
+    return np.clip(1.0 - relative / reference, 0.0, 1.0)
 
 
 class Mode(enum.Enum):
@@ -219,12 +236,13 @@ class StandOn(Quiet):
         if st.side != 0.0:  # held until past and clear, never back across
             veto |= st.side * alteration < st.held_rad - HOLD_TOLERANCE_RAD
             veto |= st.side * alteration < -SIDE_TOLERANCE_RAD
-        room = np.clip(1.0 - passing / (2.0 * ctx.contacts[e.mmsi].safe_m), 0.0, 1.0)
+        c = ctx.contacts[e.mmsi]
+        room = np.clip(1.0 - passing / (2.0 * c.safe_m), 0.0, 1.0)
         return Opinion(
             f"rule 17 {e.mmsi}",
             mode.value,
             veto=veto,
-            cost=2.0 * room,
+            cost=2.0 * room + COMPANY_WEIGHT * in_company(s.velocity, c.velocity, ctx),
             relax=DEPARTURE,
             why=f"rule 17 ({e.mmsi}, {e.situation.label}): act, "
             + ("never to port (17(c))" if e.situation is Situation.CROSSING_STAND_ON else "held"),
