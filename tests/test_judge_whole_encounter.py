@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.encounters import OWN, TARGET, Ship, own, scenario, steps, write
+from tests.encounters import OWN, SECOND, TARGET, Ship, own, scenario, steps, write
 from usv_sitl.judge import assess
 from usv_sitl.judge.standard import SOURCES, VERSION, lines
 from usv_wire.scenario import Judge
@@ -164,3 +164,37 @@ def test_the_standard_names_a_source_for_every_threshold():
     assert set(SOURCES) == set(Judge.__struct_fields__)
     text = "\n".join(lines(Judge()))
     assert VERSION in text and "risk_tcpa_s = 1200" in text and "[fixed]" in text
+
+
+def test_an_overtaker_passing_well_wide_and_drawing_away_is_past_and_clear(tmp_path):
+    """A ship at 10 m/s comes up from 3 km astern on 000, 400 m off the USV's port side (CPA
+    400 m at t = 600 s: risk, the USV stands on). At t = 300 s, 1.55 km off, she alters to 315:
+    relative to the USV she then makes 2.07 m/s north and 7.07 m/s west, so she draws abeam
+    only after t = 1000 s, but the range is opening from t = 305 s and she is 1 km (twice the
+    safe distance) off the USV's course line at t = 300 + 600 / 7.07 = 385 s. Past and clear
+    there (rule 13(d) holds the ship overtaking, not the one overtaken, until finally past):
+    the USV's 30 deg alteration to starboard at t = 700 s is no stand-on ship's change of
+    course."""
+    overtaker = Ship(TARGET, (-3000.0, -400.0), steps(0.0, (300, 315.0)), steps(10.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (700, 30.0))), overtaker], 1200, waypoints=LONG)
+    e = the_one(verdict)
+    assert e.situation == "being-overtaken" and e.compliant, e.verdict()
+    assert e.clear_t_s is not None and 385.0 <= e.clear_t_s < 700.0, e.clear_t_s
+
+
+def test_keeping_clear_of_a_ship_at_anchor_comes_before_standing_on(tmp_path):
+    """Being overtaken on her port quarter (a ship 2 km astern, 300 m to port, at 8 m/s on 000:
+    CPA 300 m at t = 667 s) with a ship at anchor dead ahead 3 km off, the USV alters 30 deg
+    to starboard at t = 200 s, 2 km from the anchored ship, passing her 2000 sin 30 = 1000 m
+    off and opening from the overtaker. No rule has a stand-on ship run into a ship at anchor:
+    the alteration is her duty to keep clear, and no 17(a)(i) fault in the overtaking."""
+    anchored = Ship(TARGET, (3000.0, 0.0), steps(0.0), steps(0.0), nav_status=1)
+    overtaker = Ship(SECOND, (-2000.0, -300.0), steps(0.0), steps(8.0))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (200, 30.0))), anchored, overtaker], 900)
+    mine = [x for x in verdict.own if x.other_mmsi in (TARGET, SECOND)]
+    assert {x.situation for x in mine} == {"obstacle", "being-overtaken"}, [
+        x.verdict() for x in mine
+    ]
+    assert all(x.compliant for x in mine), [x.verdict() for x in mine]
+    (overtaken,) = [x for x in mine if x.situation == "being-overtaken"]
+    assert any("17(a)(i)" in c.rule and c.passed and c.reason for c in overtaken.checks)

@@ -9,7 +9,9 @@ ordinary practice of seamen (rule 2(a)) taught for multiple-ship encounters (e.g
 Lameijer, *A Guide to the Collision Avoidance Rules*) is to keep out of the way of the ship
 one must, in a manner that does not embarrass the ship keeping out of one's own. So leaving the
 stand-on course to give way to another ship is no violation of rule 17(a)(i), and no departure
-under rule 2(b) either (which needs an immediate danger): it is what a lawful ship does.
+under rule 2(b) either (which needs an immediate danger): it is what a lawful ship does. The
+same holds for keeping clear of a ship at anchor, aground or stopped in the way: the stand-on
+course does not oblige her to run into it.
 
 It must be that action, and lawful in itself. The 17(a)(i) checks are passed (with the reason,
 and no margin, the obligation having yielded) only when the own ship's action for the other
@@ -45,6 +47,9 @@ from usv_sitl.judge.verdict import Check, Encounter
 from usv_wire.scenario import Judge
 
 STAND_ON_COURSE = "17(a)(i)"
+#: The duties that come before standing on: keeping out of the way of a ship, and keeping
+#: clear of one at anchor, aground or stopped (no rule has a ship stand on into an obstacle).
+FIRST = frozenset({Role.GIVE_WAY.value, Role.KEEP_CLEAR.value})
 AFTER = " after giving way"
 STEADY_DEG = 1.0  # within this of her largest alteration so far, she is steady on it
 STEADY_FRACTION = 0.02  # within this (of the speed at first risk) of her lowest speed so far
@@ -171,7 +176,7 @@ def _duty_then(
     ``extremis_reaction_s`` after it, its substantial onset being read a little after the
     course first moved)."""
     for other in own:
-        if other is encounter or other.role != Role.GIVE_WAY.value:
+        if other is encounter or other.role not in FIRST:
             continue
         end = other.clear_t_s if other.clear_t_s is not None else float("inf")
         acted = acted_s.get(id(other))

@@ -266,11 +266,20 @@ class Episode:
         return replace(self, situation=situation)
 
 
+#: An overtaker this many safe distances off the overtaken ship's course line, the range
+#: opening, is past and clear of her (see :func:`past_and_clear`).
+ABEAM_CLEAR = 2.0
+
+
 def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarray:
     """Past (the range really opening, and one ship abaft the other's beam) and clear (beyond
     the safe distance). An overtaking lasts until the overtaker is finally past and clear (rule
     13(d)): drawn apart beyond twice the safe distance with the range opening, not merely
-    forward of the other's beam, from where she could still cut across her bow."""
+    forward of the other's beam, from where she could still cut across her bow. The subject
+    overtaken is also clear of an overtaker that, the range opening, is off to one side of her
+    course line by twice the safe distance (``ABEAM_CLEAR``: one that passed well wide and
+    draws away on a diverging course, though still abaft her beam, is no risk she stands on
+    for); the subject overtaking is held to the whole of 13(d), however wide she passes."""
     wn, we = pair.relative_velocity
     opening = (pair.tcpa_s < 0.0) & (np.hypot(wn, we) > OPENING_M_S) & (pair.range_m >= safe_m)
     if situation in (Situation.OVERTAKING, Situation.OVERTAKEN):
@@ -280,6 +289,9 @@ def past_and_clear(pair: Pair, situation: Situation, safe_m: float) -> np.ndarra
         # drawn apart, and ahead of her, or no longer coming up with her
         gaining = fast.speed_made_good_m_s > slow.speed_made_good_m_s
         past = (pair.range_m >= 2.0 * safe_m) & (forward_of_beam(where) | ~gaining)
+        if not overtaking:
+            wide = pair.range_m * np.abs(np.sin(np.radians(where)))
+            past |= wide >= ABEAM_CLEAR * safe_m
     elif situation is Situation.OBSTACLE:
         past = ~forward_of_beam(pair.bearing_of_other_deg)
     else:

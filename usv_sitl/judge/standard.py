@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, situation, standon, steered
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "5 (2026-12-17)"
+VERSION = "6 (2026-12-17)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -148,6 +148,13 @@ FIXED: tuple[Fixed, ...] = (
         "m",
         "the own ship within this of her planned path follows it (LOS holds it within 9 m); "
         "its waypoint turns are her plan",
+    ),
+    Fixed(
+        "overtaker clear abeam",
+        situation.ABEAM_CLEAR,
+        "safe distances",
+        "an overtaker this far off the own course line, the range opening, is past and clear "
+        "of the own ship overtaken (rule 13(d) holds the own ship overtaking to the whole of it)",
     ),
     Fixed(
         "early-action foresight",
