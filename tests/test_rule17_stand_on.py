@@ -133,3 +133,17 @@ def test_a_stand_on_action_never_sails_in_company_with_the_ship_it_is_for():
         assert math.hypot(vn, ve) >= 2.5, (math.degrees(c.course_rad), c.reason)
     assert max(abs(e) for _, _, e, _ in run.own) < 2000.0
     assert run.min_separation(1) > 500.0
+
+
+def test_a_slow_overtaker_is_evidently_not_acting_by_range_long_before_her_tcpa_is_short():
+    """A ship 1.5 km astern, 50 m to port, on 000 at 6.5 m/s, overtaking the USV (5 m/s) at 1.5
+    m/s and holding on: CPA 0 at t = 1000 s. Her range falls below 1 km (by which she must have
+    begun: rule 16, early) at t = 333 s; 90 s later (t = 423 s, 866 m off) her action would have
+    been apparent, and she has taken none: 17(a)(ii). The TCPA alone (150 s) would have waited
+    until she was 225 m off. The USV acts then, and keeps the safe distance (500 m)."""
+    overtaker = Ship(1, -1500.0, -50.0, const(0.0), const(6.5))
+    run = simulate([overtaker], 1400)
+    acted = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
+    assert acted is not None
+    assert 423.0 <= acted[0] <= 433.0, (acted[0], acted[1].reason)
+    assert run.min_separation(1) > 500.0

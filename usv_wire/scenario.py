@@ -181,10 +181,15 @@ class GiveWayRule(_Table, frozen=True):
 class StandOn(_Table, frozen=True):
     """``[colav.stand_on]``: rule 17. Keep course and speed; act (17(a)(ii)) when the give-way
     vessel has not opened the passing distance beyond ``act_dcpa_m`` by ``act_tcpa_s`` before
-    the CPA, and not before she has had ``give_way_time_s`` since the risk arose to act and to
-    be seen acting; act at once (17(b)) inside ``extremis_dcpa_m`` within ``extremis_tcpa_s``."""
+    the CPA, or ``evident_s`` after the range first fell below ``act_range_m`` (the range by
+    which she must have begun, rule 16's "early": a ship overtaking slowly is at close quarters
+    long before her TCPA falls to ``act_tcpa_s``), and not before she has had
+    ``give_way_time_s`` since the risk arose to act and to be seen acting; act at once (17(b))
+    inside ``extremis_dcpa_m`` within ``extremis_tcpa_s``."""
 
     act_tcpa_s: Positive = 150.0
+    act_range_m: Positive = 1000.0
+    evident_s: NonNeg = 90.0
     give_way_time_s: NonNeg = 130.0
     max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=180.0)] = 150.0
     hold_s: NonNeg = 60.0

@@ -5,7 +5,9 @@ Keep course and speed (17(a)(i)): every candidate but the course and speed kept 
 the level of the rules; another ship's give-way duty may relax it (level 1, conflicting duties),
 and the course and speed then steered are the ones kept for her from there (what she has seen
 the own ship steady on: going back to the old ones would be a change of course). Act (17(a)(ii))
-once the give-way vessel has left it too late: within ``act_tcpa_s`` of the CPA her passing
+once the give-way vessel has left it too late: within ``act_tcpa_s`` of the CPA, or
+``evident_s`` after the range first fell below ``act_range_m`` (the range by which she must have
+begun: a slow overtaker is at close quarters long before her TCPA is short), her passing
 distance is still under ``act_dcpa_m``; act at once (17(b)) inside ``extremis_dcpa_m`` within
 ``extremis_tcpa_s``, whatever she is doing. Once acting, the own ship goes on acting until the
 ship is past and clear: a substantial alteration (``min_alteration_deg``) or a speed reduction,
@@ -77,6 +79,8 @@ class Stand:
     mode: Mode = Mode.KEEPING
     side: float = 0.0
     held_rad: float = 0.0
+    #: when the range first fell below ``act_range_m``: the give-way vessel's deadline by range
+    due_s: float | None = None
     notes: list[str] = field(default_factory=list)
 
     @classmethod
@@ -150,6 +154,8 @@ class StandOn(Quiet):
             del self.stands[mmsi]
         for e in self.mine(ctx):
             st = self.stands.setdefault(e.mmsi, self.stand(e))
+            if st.due_s is None and ctx.contacts[e.mmsi].range_m < self.table.act_range_m:
+                st.due_s = ctx.t_s
             if st.mode is Mode.KEEPING:
                 mode, reason = self.must_act(ctx, e, st)
                 if mode is not Mode.KEEPING:
@@ -184,10 +190,14 @@ class StandOn(Quiet):
                 "collision cannot be avoided by her action alone"
             )
         waited = ctx.t_s - e.started_s >= t.give_way_time_s
-        if waited and now.tcpa_s < t.act_tcpa_s and passing < t.act_dcpa_m:
+        due_s = (
+            st.due_s if st.due_s is not None else (ctx.t_s if c.range_m < t.act_range_m else None)
+        )
+        overdue = due_s is not None and ctx.t_s - due_s >= t.evident_s
+        if waited and (now.tcpa_s < t.act_tcpa_s or overdue) and passing < t.act_dcpa_m:
             return Mode.ACTING_17A_II, (
-                f"rule 17(a)(ii): {e.mmsi} still passing {passing:.0f} m in {now.tcpa_s:.0f} s: "
-                "she is not taking the action the rules require"
+                f"rule 17(a)(ii): {e.mmsi} still passing {passing:.0f} m in {now.tcpa_s:.0f} s, "
+                f"{c.range_m:.0f} m off: she is not taking the action the rules require"
             )
         return Mode.KEEPING, ""
 
