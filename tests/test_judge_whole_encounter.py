@@ -198,3 +198,38 @@ def test_keeping_clear_of_a_ship_at_anchor_comes_before_standing_on(tmp_path):
     assert all(x.compliant for x in mine), [x.verdict() for x in mine]
     (overtaken,) = [x for x in mine if x.situation == "being-overtaken"]
     assert any("17(a)(i)" in c.rule and c.passed and c.reason for c in overtaken.checks)
+
+
+def two_port_crossers() -> list[Ship]:
+    """Both from port on 090 at 5 m/s: the near one at (2000, 0) with the USV at t = 400 s
+    (closing 7.07 m/s: her TCPA falls to 4 min at t = 160 s, so 17(a)(ii) may be taken from
+    t = 160 + 60 - 15 = 205 s, the lag of the course made good allowed), the far one at (6000,
+    0) at t = 1200 s (TCPA 4 min only at t = 960 s). Both hold on."""
+    near = Ship(TARGET, (2000.0, -2000.0), steps(90.0), steps(5.0))
+    far = Ship(SECOND, (6000.0, -6000.0), steps(90.0), steps(5.0))
+    return [near, far]
+
+
+def test_a_lawful_17a_ii_action_for_one_ship_is_no_17a_i_fault_towards_another(tmp_path):
+    """At t = 240 s (the near ship 1131 m off, evidently not acting) the USV turns 70 deg to
+    starboard: 17(a)(ii), lawful for her. It changes the course kept for the far ship, 4.9 km
+    off with 16 min to her CPA; the rules cannot mean the USV to wait for her at close quarters
+    with the near one. The far ship is passed 3.3 km off, the near one 650 m (dead reckoning:
+    relative motion (1.71, -0.30) m/s from (-800, 800) m); the turn is held to the end."""
+    own_ship = own(steps(0.0, (240, 70.0)))
+    verdict = verdict_of(tmp_path, [own_ship, *two_port_crossers()], seconds=1500)
+    near, far = the_one(verdict), [x for x in verdict.own if x.other_mmsi == SECOND]
+    assert near.situation == "crossing-stand-on" and near.compliant, near.verdict()
+    assert far and all(x.compliant for x in far), [x.verdict() for x in far]
+    assert "came first" in far[0].reading, far[0].verdict()
+
+
+def test_a_stand_on_action_taken_too_early_excuses_nothing(tmp_path):
+    """The same turn at t = 100 s, before the near ship's deadline (17(a)(ii) not yet allowed):
+    a 17(a)(i) fault towards her, and towards the far ship too; neither excuses the other."""
+    own_ship = own(steps(0.0, (100, 70.0)))
+    verdict = verdict_of(tmp_path, [own_ship, *two_port_crossers()], seconds=1500)
+    near = the_one(verdict)
+    far = next(x for x in verdict.own if x.other_mmsi == SECOND)
+    assert ("17(a)(i)", "keep course") in failed(near), near.verdict()
+    assert ("17(a)(i)", "keep course") in failed(far), far.verdict()

@@ -13,7 +13,7 @@ import numpy as np
 from usv_sitl.judge import giveway, standon
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.departures import excuse
-from usv_sitl.judge.duties import FIRST, give_way_first
+from usv_sitl.judge.duties import actions_first, give_way_first
 from usv_sitl.judge.early import before_any_risk
 from usv_sitl.judge.manoeuvre import analyse
 from usv_sitl.judge.signals import Pair, Track, tracks
@@ -157,12 +157,7 @@ def assess(scenario: Scenario, rec: Record, own_mmsi: int | None = None) -> RunV
     pairs = {m: Pair.of(own, t) for m, t in series.items() if m != subject}
     judged = [x for p in pairs.values() for x in conduct(p, judge)]
     others = [e for p in pairs.values() for e, _ in conduct(p.mirrored(), judge)]
-    acted_s: dict[int, float | None] = {}  # when her action began, by id() of the episode
-    for e, ctx in judged:
-        if e.role in FIRST:
-            onset = ctx.manoeuvre.substantial_onset(judge.substantial_course_deg, (1.0, -1.0), True)
-            acted_s[id(e)] = ctx.time(onset) if onset is not None else None
-    give_way_first(judged, acted_s, pairs, judge)
+    give_way_first(judged, actions_first(judged, judge), pairs, judge)
     own_conduct = [e for e, _ in judged]
     own_conduct += before_any_risk(own, pairs, own_conduct, judge)
     own_conduct.sort(key=lambda e: (e.first_risk_t_s, e.other_mmsi))

@@ -11,7 +11,12 @@ one must, in a manner that does not embarrass the ship keeping out of one's own.
 stand-on course to give way to another ship is no violation of rule 17(a)(i), and no departure
 under rule 2(b) either (which needs an immediate danger): it is what a lawful ship does. The
 same holds for keeping clear of a ship at anchor, aground or stopped in the way: the stand-on
-course does not oblige her to run into it.
+course does not oblige her to run into it; and for the action a stand-on ship takes for one
+ship once the rules let her (17(a)(ii): that ship evidently not acting) or make her (17(b)):
+whatever she does then changes the course she keeps for any other ship she stands on for, and
+the rules cannot mean her to wait for the second at close quarters with the first. Such an
+action counts only when it is lawful for the ship it is for (begun once 17(a)(ii) or 17(b)
+allowed it, with no 17(a)(i) fault of its own), so two stand-on duties never excuse each other.
 
 It must be that action, and lawful in itself. The 17(a)(i) checks are passed (with the reason,
 and no margin, the obligation having yielded) only when the own ship's action for the other
@@ -73,9 +78,9 @@ def give_way_first(
     pairs: dict[int, Pair],
     judge: Judge,
 ) -> None:
-    """Judge again, in place, each stand-on episode in which the own ship left her course to
-    give way to another ship. ``acted_s``: when her action began in each give-way episode
-    (by ``id()`` of the Encounter)."""
+    """Judge again, in place, each stand-on episode in which the own ship left her course for
+    a duty to another ship that comes first. ``acted_s``: when her action began in each such
+    episode (by ``id()`` of the Encounter: :func:`actions_first`)."""
     own = [e for e, _ in judged]
     for encounter, ctx in judged:
         if encounter.role != Role.STAND_ON.value:
@@ -94,6 +99,28 @@ def give_way_first(
         if duty is not None:
             encounter.checks = _yielded(ctx, duty, judge)
             encounter.reading += f" [stood on until her duty to {duty.ship} came first]"
+
+
+def actions_first(judged: list[tuple[Encounter, Context]], judge: Judge) -> dict[int, float | None]:
+    """When the own ship's action began (by ``id()`` of the episode) in each episode whose duty
+    comes before standing on for another ship: every give-way and keep-clear episode (None: no
+    substantial action), and each stand-on episode whose action was lawful for its ship (begun
+    once 17(a)(ii) or 17(b) allowed it, and no 17(a)(i) fault of its own)."""
+    out: dict[int, float | None] = {}
+    for e, ctx in judged:
+        if e.role not in FIRST and e.role != Role.STAND_ON.value:
+            continue
+        onset = ctx.manoeuvre.substantial_onset(judge.substantial_course_deg, (1.0, -1.0), True)
+        if e.role in FIRST:
+            out[id(e)] = ctx.time(onset) if onset is not None else None
+            continue
+        allowed = [
+            i for i in (standon.may_act_from(ctx), standon.must_act_from(ctx)) if i is not None
+        ]
+        faulted = any(c.rule == STAND_ON_COURSE and not c.passed for c in e.checks)
+        if onset is not None and allowed and onset >= min(allowed) and not faulted:
+            out[id(e)] = ctx.time(onset)
+    return out
 
 
 def _yielded(ctx: Context, duty: Duty, judge: Judge) -> list[Check]:
@@ -171,12 +198,12 @@ def _duty_then(
     acted_s: dict[int, float | None],
     judge: Judge,
 ) -> Duty | None:
-    """A give-way episode open when the check failed, whose action is the one that broke it
+    """An episode whose duty comes first, open when the check failed, whose action broke it
     (it began within ``apparent_within_s`` before the breach, or within
     ``extremis_reaction_s`` after it, its substantial onset being read a little after the
     course first moved)."""
     for other in own:
-        if other is encounter or other.role not in FIRST:
+        if other is encounter or id(other) not in acted_s:
             continue
         end = other.clear_t_s if other.clear_t_s is not None else float("inf")
         acted = acted_s.get(id(other))
