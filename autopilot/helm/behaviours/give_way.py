@@ -16,7 +16,8 @@ when the risk arose; while the risk on that course remains, any action short of 
 speed action); once the action is made, taking it back by more than ``hold_tolerance_deg`` (or
 the speed back above what was taken off) before the ship is past and clear: it is held, or
 goes further the same way, never eased and made again (rule 8(b): the other ship must be able
-to read it; rule 8(d)); crossing her course line less than her safe distance ahead of her
+to read it; rule 8(d); the ship overtaking may ease it to a course that carries no risk at all,
+or she would never be past); crossing her course line less than her safe distance ahead of her
 where the rule forbids crossing ahead. All bind at the levels of the rules themselves and are
 dropped only under rule 2(b).
 
@@ -85,6 +86,12 @@ class GiveWay(Quiet):
     #: How far ahead of her a crossing of her course line is forbidden (None: at any distance,
     #: as rule 15 asks; a number of her safe distances, as good seamanship asks of rule 18)
     crossing_ahead_safes: float | None = None
+    #: The held alteration may be eased to a course on which she is no risk at all (beyond the
+    #: risk distance: no further action will be needed, so nothing is taken back and made
+    #: again). For the ship overtaking: held at its largest, an alteration that makes less
+    #: way along her course than she does never brings her past (80 deg off for a ship at 2
+    #: m/s, the USV fell back, 4.3 km off her path for the rest of the run).
+    eases_when_clear: bool = False
 
     def __init__(self, table: GiveWayRule) -> None:
         self.table = table
@@ -176,7 +183,11 @@ class GiveWay(Quiet):
         if side != 0.0:  # never to the wrong side, nor back across the course steered at first risk
             veto |= side * alteration < -SIDE_TOLERANCE_RAD
         if m.side != 0.0:  # held: never taken back before she is past and clear
-            veto |= m.side * alteration < m.held_rad - math.radians(t.hold_tolerance_deg)
+            eased = m.side * alteration < m.held_rad - math.radians(t.hold_tolerance_deg)
+            if self.eases_when_clear:  # clear for good: the CPA inside the horizon, and wide
+                p, r = ctx.predictions[e.mmsi], ctx.colav.risk
+                eased &= (p.risk_passing_m < r.dcpa_m) | (p.tcpa_s > r.tcpa_s)
+            veto |= eased
         if m.slowed:
             veto |= s.speed_m_s > m.slowest_m_s + SPEED_HOLD_FRACTION * planned
         if m.side == 0.0 and self.still_at_risk(ctx, e):
@@ -242,6 +253,7 @@ class CrossingGiveWay(GiveWay):
 
 class Overtaking(GiveWay):
     situation = Situation.OVERTAKING
+    eases_when_clear = True
 
 
 class KeepOutOfTheWay(GiveWay):
