@@ -13,7 +13,14 @@ import pytest
 
 from usv_sitl.campaign import table
 from usv_sitl.campaign.execute import run_all
-from usv_sitl.campaign.jobs import Job, Perturbed, expand, parse_perturbations, run_seed
+from usv_sitl.campaign.jobs import (
+    Job,
+    Perturbed,
+    expand,
+    parse_perturbations,
+    run_seed,
+    with_mode,
+)
 from usv_wire.scenario import ScenarioError, parse
 
 SHORT = """
@@ -147,3 +154,17 @@ def test_usv_sitl_batch_on_a_folder_writes_the_table(scenarios, tmp_path):
         json.loads((out / "runs" / r / "row.json").read_text())["mode"] == "none"
         for r in ("short0-s0", "short1-s1")
     )
+
+
+def test_a_mode_asked_for_is_written_into_the_run_text_so_the_file_alone_replays(scenarios):
+    """``--mode none`` over a file without ``[colav]``: the table appended, the file's text and
+    comments kept before it; over one with ``[colav]``: its values kept, the mode set."""
+    path = sorted(scenarios.glob("*.toml"))[0]
+    text = path.read_text(encoding="utf-8")
+    plain = with_mode(text, "none", path.name)
+    assert parse(plain).colav.mode == "none" and plain.startswith(text.rstrip("\n"))
+    tuned = with_mode(text.rstrip("\n") + '\n\n[colav]\nfilter = "cv-paper"\n', "paper", "x")
+    assert (parse(tuned).colav.mode, parse(tuned).colav.filter) == ("paper", "cv-paper")
+    assert with_mode(text, None, path.name) == text
+    (job,) = expand([path], mode="none")
+    assert parse(job.text).colav.mode == "none"

@@ -49,7 +49,7 @@ def test_a_search_over_the_plain_autopilot_finds_a_failure_that_replays(tmp_path
     assert "smallest margin" in text and (tmp_path / "falsify.png").exists()
     assert len(regions([e for e in search.evaluations if e.value < 0])) >= 1
     replay = tmp_path / "worst" / f"{worst.key}.toml"
-    (job,) = expand([replay], mode="none", light=True)
+    (job,) = expand([replay], light=True)  # the file alone: its mode is in it
     again = run_job(job, tmp_path / "replay")
     assert objective(again) == worst.value
     assert {k: again[k] for k in ("collisions", "min_separation_m", "smallest_rule")} == {

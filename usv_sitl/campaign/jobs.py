@@ -8,12 +8,14 @@ scenario as written) and with ``numpy.random.SeedSequence([s, k]).generate_state
 Perturbation (``--perturb KEY=SPREAD``, KEY one of ``position_m``, ``heading_deg``,
 ``speed_m_s``): every target's initial state moved by a uniform draw within +-SPREAD (each
 coordinate of a position apart), from ``numpy.random.default_rng([run seed, 1])`` in target
-order; a run with no perturbation and ``k = 0`` is the file itself."""
+order; a run with no perturbation and ``k = 0`` is the file itself (with ``[colav] mode``
+set when ``--mode`` is given: :func:`with_mode`)."""
 
 from __future__ import annotations
 
 import datetime as dt
 import enum
+import tomllib
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,6 +46,26 @@ class Job:
 
     def scenario(self) -> Scenario:
         return parse(self.text, self.key)
+
+
+def with_mode(text: str, mode: str | None, origin: str) -> str:
+    """The scenario text with ``[colav] mode`` set to ``mode`` (``--mode``), so that the file
+    alone replays the run (a worst case of the falsifier is replayed by ``usv-sitl batch FILE``
+    with no flag). A text without a ``[colav]`` table gets one appended, its comments kept; one
+    with it is written again from its values."""
+    if mode is None:
+        return text
+    data = tomllib.loads(text)
+    colav = data.get("colav")
+    if colav is None:
+        out = text.rstrip("\n") + f'\n\n[colav]\nmode = "{mode}"  # usv-sitl batch --mode {mode}\n'
+    elif colav.get("mode") == mode:
+        return text
+    else:
+        colav["mode"] = mode
+        out = f"# {data.get('name', origin)}, run with --mode {mode}\n" + tomli_w.dumps(data)
+    parse(out, origin)
+    return out
 
 
 def run_seed(seed: int, k: int) -> int:
@@ -155,6 +177,7 @@ def expand(
                 what = ", ".join(f"{p.value} +-{s:g}" for p, s in spreads.items()) or "none"
                 note = f"{base.name}, seed {k} of {seeds} ({seed}); perturbed: {what}"
                 run_text = encode(perturbed(base, seed, spreads), note)
+            run_text = with_mode(run_text, mode, origin)
             jobs.append(
                 Job(key=key, name=base.name, seed_index=k, text=run_text, mode=mode, light=light)
             )

@@ -14,7 +14,7 @@ import cma
 import numpy as np
 
 from usv_sitl.campaign.execute import run_all
-from usv_sitl.campaign.jobs import Job
+from usv_sitl.campaign.jobs import Job, with_mode
 from usv_sitl.falsify.space import DIMENSIONS, Space
 from usv_sitl.sampling.files import scenario_text
 
@@ -54,7 +54,9 @@ class Search:
     def job(self, x: np.ndarray, index: int) -> Job:
         name = f"falsify-{self.mode}-{self.seed}-{index:04d}"
         draw, loss = self.space.scenario(x, name)
-        text = scenario_text(draw, self.space.distribution, ais_loss=loss)
+        text = with_mode(
+            scenario_text(draw, self.space.distribution, ais_loss=loss), self.mode, name
+        )
         return Job(key=name, name=name, seed_index=0, text=text, mode=self.mode, light=True)
 
     def run(
