@@ -233,3 +233,21 @@ def test_a_stand_on_action_taken_too_early_excuses_nothing(tmp_path):
     far = next(x for x in verdict.own if x.other_mmsi == SECOND)
     assert ("17(a)(i)", "keep course") in failed(near), near.verdict()
     assert ("17(a)(i)", "keep course") in failed(far), far.verdict()
+
+
+def test_a_situation_read_after_its_episode_ended_is_still_read(tmp_path):
+    """The situation of an episode is read where the own course settled, which can come after
+    the episode is over (a falsifier's run: the judge raised on an empty slice and the run had
+    no verdict). Read at t = 400 s of an episode that ended at t = 300 s, a head-on ship is
+    still a head-on ship."""
+    from usv_sitl.judge.assess import plans
+    from usv_sitl.judge.signals import Pair, tracks
+    from usv_sitl.judge.situation import classify, readings
+
+    rec = write(
+        tmp_path, [own(steps(0.0)), Ship(TARGET, (6000.0, 0.0), steps(180.0), steps(5.0))], 600
+    )
+    series = tracks(rec, plans(scenario()))
+    pair = Pair.of(series[OWN], series[TARGET])
+    i, end = pair.index(400.0), pair.index(300.0)
+    assert readings(pair, i, Judge(), end)[0] is classify(pair, i, Judge())

@@ -227,7 +227,9 @@ def readings(pair: Pair, i: int, judge: Judge, end: int) -> list[Situation]:
     faster = pair.subject.speed_made_good_m_s[i] > pair.other.speed_made_good_m_s[i]
     if near_sector and faster and plain is not Situation.OVERTAKING:
         out.append(Situation.OVERTAKING)  # rule 13(c)
-    slow = float(np.max(pair.other.speed_made_good_m_s[i : end + 1])) < judge.slow_kn * KN
+    # all through the episode: from where it is read (which may be after its end, where the own
+    # course settled only once the ship was past) or its end, whichever is first
+    slow = float(np.max(pair.other.speed_made_good_m_s[min(i, end) : end + 1])) < judge.slow_kn * KN
     if slow and plain not in (Situation.OBSTACLE, Situation.NO_DUTY):
         out.append(Situation.OBSTACLE)
     return out
