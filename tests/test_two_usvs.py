@@ -80,3 +80,19 @@ def test_two_usvs_crossing_in_batch_and_through_the_processes_agree(tmp_path):
     together = outcome(out)
     assert math.isclose(together.pop("closest_m"), alone.pop("closest_m"), abs_tol=AGREE_M)
     assert together == alone
+
+
+def test_a_give_way_turn_is_one_action_whatever_the_tick_in_the_turn(tmp_path):
+    """USV-A gives way to USV-B with one substantial alteration, held until past and clear. The
+    helm judged "at risk again" on her course over ground two seconds into the turn, before it
+    had come round, and added a further step whose size depended on where in the turn the tick
+    fell (batch and processes then passed 1205 m and 1008 m apart). With the world's turning
+    dynamics (the batch), the course commanded for her must not move between the first action
+    and the return to the path."""
+    folder = batch(tmp_path, "two_usvs_crossing")
+    steered = []
+    for line in (folder / "decisions.jsonl").read_text().splitlines():
+        d = json.loads(line)
+        if d["mmsi"] == 999000001 and d["behaviour"] == "give-way-starboard":
+            steered.append(d["heading_cmd_deg"])
+    assert steered and max(steered) - min(steered) < 1.0, sorted(set(round(h) for h in steered))

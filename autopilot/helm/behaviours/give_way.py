@@ -35,7 +35,7 @@ import numpy as np
 from autopilot.colregs.contact import Contact
 from autopilot.colregs.encounters import Encounter, passing_m, reclear_m
 from autopilot.colregs.situations import Situation
-from autopilot.geometry import velocity
+from autopilot.geometry import velocity, wrap_pi
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.opinion import (
     ALL_RULES,
@@ -158,14 +158,22 @@ class GiveWay(Quiet):
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
-    def at_risk_again(self, ctx: HelmContext, e: Encounter) -> bool:
+    def at_risk_again(self, ctx: HelmContext, e: Encounter, m: Manoeuvre) -> bool:
         """Is there risk on the motion steered now (after the action was made)? Inside
         :func:`reclear_m`: below the distance the passing must keep, with room for hysteresis;
         while the own ship stands on for another ship, the firm risk of
-        :meth:`still_at_risk`."""
+        :meth:`still_at_risk`. While she is still turning onto her action, the motion is the
+        action's course: judged on a course over ground that had not yet come round, a
+        crossing ship was "at risk again" two seconds into the turn, and the size of the second
+        step depended on where in the turn the tick fell (batch and processes then differed by
+        200 m in the passing)."""
         c = ctx.contacts[e.mmsi]
         r = ctx.colav.risk
         own_v = ctx.motion.velocity
+        action_rad = e.reference_rad + m.side * m.held_rad
+        short = m.side * wrap_pi(action_rad - ctx.motion.course_rad)
+        if m.side != 0.0 and short > math.radians(self.table.hold_tolerance_deg):
+            own_v = velocity(action_rad, ctx.motion.speed_m_s)
         if ctx.standing_on:
             return firm_risk(ctx, c, own_v)
         now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
@@ -197,7 +205,7 @@ class GiveWay(Quiet):
                 enough |= slow & (size >= -SIDE_TOLERANCE_RAD if side != 0.0 else True)
             veto |= ~enough
             why.append("a substantial action")
-        elif m.side != 0.0 and self.at_risk_again(ctx, e):
+        elif m.side != 0.0 and self.at_risk_again(ctx, e, m):
             # she changed (or the passing narrowed): a further substantial action, the same way
             again = m.side * s.alteration_rad(ctx.motion.course_rad)
             enough = again >= minimum - 1e-6
