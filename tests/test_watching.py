@@ -174,7 +174,8 @@ def watch(tmp_path_factory):
         "--out",
         str(out),
         "--speedup",
-        "40",
+        "20",  # 12 s of wall time of path following for the page to see (6 s at 40x were too
+        # few for a headless Chromium to start and load the page under a load of 8)
         "--view",
         "--view-port",
         str(view_port),
