@@ -60,6 +60,7 @@ def batch_factor() -> dict[str, float]:
     out: dict[str, float] = {}
     for mode, key in (("colregs", "value"), ("none", "baseline_none")):
         with tempfile.TemporaryDirectory() as tmp:
+            (Path(tmp) / "scenario.toml").write_text(PAPER.read_text(encoding="utf-8"))
             start = time.perf_counter()
             result = batch.run(scenario, Path(tmp), mode)
             wall = time.perf_counter() - start
