@@ -103,6 +103,11 @@ def run(scenario: Scenario, out: Path, mode: str | None = None) -> BatchResult:
     """Run the scenario to its end (or the arrival of every own ship) and write the run folder
     to ``out``."""
     world = World(scenario)
+    # held by hand on her scenario course and speed until her companion arms her, as the
+    # plant does for a companion that has yet to connect: without it she would lose 0.7 m/s
+    # of way in the second of boot, and a run would not start as the same run through the
+    # processes does (nor from a motion steady enough for the judge to read her first action)
+    world.conn_own_ships_by_hand()
     frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
     crew = companions(scenario, world, frame, mode)
     bank = TransponderBank(scenario.ais, scenario.seed)
