@@ -15,7 +15,6 @@ from pyais.util import checksum
 
 from ais_gateway.nmea import AisDecoder, Output
 from usv_wire import keys
-from usv_wire.geodesy import LocalFrame
 from usv_wire.plausibility import Plausibility
 from usv_wire.schemas import AisPosition, AisStatic, AisStatus, Codec, NmeaSample
 
@@ -52,7 +51,7 @@ class Gateway:
         self.published_by: Counter[str] = Counter()
         #: What the source itself counts (the sim: truth heard, sentences made and lost).
         self.source_counters: Counter[str] = Counter()
-        #: Plausibility of positions (the frame: a tangent plane at the first report).
+        #: Plausibility of positions (made at the first report).
         self.plausibility: Plausibility | None = None
 
     def _put(self, kind: str, key: str, payload: bytes) -> None:
@@ -83,7 +82,7 @@ class Gateway:
         """Physics and MMSI checks (:mod:`usv_wire.plausibility`); refusals counted in
         ``ais/status`` as ``implausible_<reason>``, the first of each reason logged."""
         if self.plausibility is None:
-            self.plausibility = Plausibility(LocalFrame(report.lat_deg, report.lon_deg))
+            self.plausibility = Plausibility()
         reason = self.plausibility.check(
             mmsi=report.mmsi,
             t_s=report.t_s,

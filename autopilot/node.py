@@ -92,7 +92,7 @@ class AutopilotNode:
         self._picture_pub = session.declare_publisher(keys.usv_picture(core.mmsi))
         self.own_nmea = own_nmea  # the own ship to a chart plotter, if asked
         self._last_decision: Decision | None = None
-        self.plausibility = Plausibility(core.frame, core.mmsi)
+        self.plausibility = Plausibility(core.mmsi)
         self._last_report_vehicle_s: float | None = None
         self._silent = False
         self._next_tick = self._next_tracks = self._next_ais = self._next_heartbeat = 0.0

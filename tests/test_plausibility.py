@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from usv_wire.geodesy import LocalFrame
-from usv_wire.plausibility import Limits, Plausibility, Reason
+from usv_wire.plausibility import Limits, Plausibility, Reason, metres_between
 
 FRAME = LocalFrame(38.0, 121.0)
 T0 = 1_780_000_000.0
@@ -16,7 +16,7 @@ def report(judge: Plausibility, mmsi: int, t: float, north: float, east: float, 
 
 
 def test_mmsi_own_ship_and_clock():
-    judge = Plausibility(FRAME, own_mmsi=999000001)
+    judge = Plausibility(own_mmsi=999000001)
     assert report(judge, 0, 0, 0, 0) is Reason.INVALID_MMSI
     assert report(judge, 999_999_999, 0, 0, 0) is Reason.INVALID_MMSI
     assert report(judge, 999000001, 0, 0, 0) is Reason.OWN_SHIP
@@ -34,7 +34,7 @@ def test_mmsi_own_ship_and_clock():
 
 
 def test_two_places_teleport_and_a_real_relocation():
-    judge = Plausibility(FRAME)
+    judge = Plausibility()
     assert report(judge, 1, 0, 0, 0) is None
     # 10 s later 5 km away: 31 m/s x 10 s + 500 m = 810 m is the reach
     assert report(judge, 1, 5, 5000, 0) is Reason.TWO_PLACES
@@ -48,7 +48,7 @@ def test_two_places_teleport_and_a_real_relocation():
 
 
 def test_turn_rate_under_way_only():
-    judge = Plausibility(FRAME)
+    judge = Plausibility()
     assert report(judge, 5, 0, 0, 0, cog_deg=0.0) is None
     assert report(judge, 5, 10, 50, 0, cog_deg=20.0) is None  # 2 deg/s
     assert report(judge, 5, 12, 60, 0, cog_deg=200.0) is Reason.TURN_RATE  # 90 deg/s
@@ -57,16 +57,27 @@ def test_turn_rate_under_way_only():
 
 
 def test_flood_of_new_mmsis_and_bounded_memory():
-    judge = Plausibility(FRAME, limits=Limits(max_new_per_min=100, max_vessels=250))
+    judge = Plausibility(limits=Limits(max_new_per_min=100, max_vessels=250))
     outcomes = [report(judge, 200_000_000 + i, i * 0.1, 0, 0) for i in range(300)]
     # 100 new within each minute (0.1 s apart: 600 a minute offered)
     assert outcomes[:100] == [None] * 100
     assert set(outcomes[100:300]) == {Reason.FLOOD}
     assert judge.counters["flood"] == 200
     assert report(judge, 200_000_000, 30.0, 10, 0) is None  # known ships still heard
-    many = Plausibility(FRAME, limits=Limits(max_new_per_min=10_000, max_vessels=250))
+    many = Plausibility(limits=Limits(max_new_per_min=10_000, max_vessels=250))
     for i in range(1000):
         assert report(many, 300_000_000 + i, i * 0.01, 0, 0) is None
     assert len(many) == 250
     assert many.counters["evicted"] == 750
     assert many.evicted[:2] == [300_000_000, 300_000_001]  # the longest silent go first
+
+
+def test_distance_between_reports_by_hand():
+    # a sphere of 6,371,008.8 m: one degree of latitude is 2 pi R / 360 = 111,195.1 m; one of
+    # longitude at 60 deg is half of it; across the antimeridian the short way round
+    assert abs(metres_between(10.0, 20.0, 11.0, 20.0) - 111_195.1) < 1.0
+    assert abs(metres_between(60.0, 5.0, 60.0, 6.0) - 55_597.5) < 1.0
+    assert abs(metres_between(0.0, 179.9, 0.0, -179.9) - 22_239.0) < 1.0
+    # against the project's frame (pyproj) 5 km away, as the reach checks use it
+    lat, lon = FRAME.to_geodetic(3000.0, 4000.0)
+    assert abs(metres_between(38.0, 121.0, lat, lon) - 5000.0) < 5.0

@@ -32,9 +32,9 @@ import math
 from collections import Counter, deque
 from dataclasses import dataclass, field
 
-from usv_wire.geodesy import LocalFrame
-
 KN = 1852.0 / 3600.0
+#: The metres of one degree of latitude (of a sphere of the WGS 84 mean radius).
+M_PER_DEG = math.radians(6_371_008.8)
 
 
 class Reason(enum.Enum):
@@ -68,23 +68,29 @@ class Limits:
     max_vessels: int = 20_000
 
 
+def metres_between(lat1: float, lon1: float, lat2: float, lon2: float) -> float:
+    """Distance between two reports of one ship: on the plane tangent at their mid latitude,
+    within 0.1 % of the geodesic up to 100 km (and larger still beyond: enough to refuse a
+    jump of hundreds of kilometres), at a fraction of a projection's cost per report."""
+    d_lon = (lon2 - lon1 + 180.0) % 360.0 - 180.0
+    east = d_lon * math.cos(math.radians(0.5 * (lat1 + lat2)))
+    return M_PER_DEG * math.hypot(lat2 - lat1, east)
+
+
 @dataclass(slots=True)
 class _Seen:
     t_s: float
-    north_m: float
-    east_m: float
+    lat_deg: float
+    lon_deg: float
     cog_deg: float | None
     sog_kn: float | None
-    refused: list[tuple[float, float, float]] = field(default_factory=list)  # t, n, e
+    refused: list[tuple[float, float, float]] = field(default_factory=list)  # t, lat, lon
 
 
 class Plausibility:
     """One receiver's judge. ``check`` returns None (accept) or the reason it refused."""
 
-    def __init__(
-        self, frame: LocalFrame, own_mmsi: int | None = None, limits: Limits | None = None
-    ) -> None:
-        self.frame = frame
+    def __init__(self, own_mmsi: int | None = None, limits: Limits | None = None) -> None:
         self.own_mmsi = own_mmsi
         self.limits = limits or Limits()
         self.counters: Counter[str] = Counter()
@@ -129,33 +135,32 @@ class Plausibility:
             return Reason.STALE_TIME
         if sog_kn is not None and sog_kn > lim.max_speed_kn:
             return Reason.IMPOSSIBLE_SPEED
-        north, east = self.frame.to_local(lat_deg, lon_deg)
         seen = self._seen.get(mmsi)
         if seen is None:
             if self._flooded(t_s):
                 return Reason.FLOOD
-            self._remember(mmsi, _Seen(t_s, north, east, cog_deg, sog_kn))
+            self._remember(mmsi, _Seen(t_s, lat_deg, lon_deg, cog_deg, sog_kn))
             return None
-        reason = self._moved(seen, t_s, north, east, sog_kn, cog_deg)
+        reason = self._moved(seen, t_s, lat_deg, lon_deg, sog_kn, cog_deg)
         if reason is None:
-            self._seen[mmsi] = _Seen(t_s, north, east, cog_deg, sog_kn)
-            self._seen[mmsi] = self._seen.pop(mmsi)  # most recently heard last (eviction order)
+            del self._seen[mmsi]  # heard again: the most recently heard last (eviction order)
+            self._seen[mmsi] = _Seen(t_s, lat_deg, lon_deg, cog_deg, sog_kn)
         return reason
 
     def _moved(
         self,
         seen: _Seen,
         t_s: float,
-        north: float,
-        east: float,
+        lat_deg: float,
+        lon_deg: float,
         sog_kn: float | None,
         cog_deg: float | None,
     ) -> Reason | None:
         lim = self.limits
         dt = abs(t_s - seen.t_s)
         reach = lim.max_speed_m_s * dt + lim.slack_m
-        if math.hypot(north - seen.north_m, east - seen.east_m) > reach:
-            if self._confirmed(seen, t_s, north, east):
+        if metres_between(seen.lat_deg, seen.lon_deg, lat_deg, lon_deg) > reach:
+            if self._confirmed(seen, t_s, lat_deg, lon_deg):
                 return None
             return Reason.TWO_PLACES if dt < lim.same_time_s else Reason.TELEPORT
         seen.refused.clear()
@@ -170,15 +175,15 @@ class Plausibility:
                 return Reason.TURN_RATE
         return None
 
-    def _confirmed(self, seen: _Seen, t_s: float, north: float, east: float) -> bool:
+    def _confirmed(self, seen: _Seen, t_s: float, lat_deg: float, lon_deg: float) -> bool:
         """Refused reports from the new place that agree with each other: she is there."""
         lim = self.limits
         last = seen.refused[-1] if seen.refused else None
         if last is not None:
-            step = math.hypot(north - last[1], east - last[2])
+            step = metres_between(last[1], last[2], lat_deg, lon_deg)
             if step > lim.max_speed_m_s * abs(t_s - last[0]) + lim.slack_m:
                 seen.refused.clear()
-        seen.refused.append((t_s, north, east))
+        seen.refused.append((t_s, lat_deg, lon_deg))
         return len(seen.refused) >= lim.confirm_after
 
     def _flooded(self, t_s: float) -> bool:
