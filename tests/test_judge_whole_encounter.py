@@ -6,6 +6,8 @@ out by hand (the geometry in each docstring); the textbook manoeuvres pass (``te
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from tests.encounters import OWN, SECOND, TARGET, Ship, own, scenario, steps, write
@@ -251,3 +253,28 @@ def test_a_situation_read_after_its_episode_ended_is_still_read(tmp_path):
     pair = Pair.of(series[OWN], series[TARGET])
     i, end = pair.index(400.0), pair.index(300.0)
     assert readings(pair, i, Judge(), end)[0] is classify(pair, i, Judge())
+
+
+def test_a_course_settled_only_after_the_episode_is_measured_within_it():
+    """A ship that stopped under way (the falsifier's run falsify-colregs-1-0063, its truth kept
+    in tests/data: the USV and a ship overtaking her that stops at TCPA 382 s) is in an episode
+    of risk one second long, 768-769 s, and her course settles only at 788 s, after it. Her
+    manoeuvre was measured from there, over an empty span, and the judge raised: the run had no
+    verdict. It is measured from the episode's end at the latest (the situation still read
+    where her course settled), and every episode of the run is judged."""
+    from usv_sitl import record
+    from usv_sitl.judge.assess import assess, plans
+    from usv_sitl.judge.signals import Pair, tracks
+    from usv_sitl.judge.situation import episodes
+    from usv_wire.scenario import load
+
+    folder = Path(__file__).parent / "data" / "judge" / "settled-after-episode"
+    scenario, rec = load(folder / "scenario.toml"), record.read(folder)
+    series = tracks(rec, plans(scenario))
+    pair = Pair.of(series[rec.own_mmsi], series[230000001])
+    for p in (pair, pair.mirrored()):
+        for e in episodes(p, scenario.judge):
+            assert e.start <= e.ref <= e.end, e
+    verdict = assess(scenario, rec)
+    assert {e.other_mmsi for e in verdict.others} == {rec.own_mmsi}
+    assert all(e.checks for e in verdict.own)

@@ -436,7 +436,9 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
                 safe_m,
                 status,
                 tuple(options),
-                settled,
+                # her manoeuvre is measured within the episode: from where her course settled,
+                # or its end if it settled only after it (the situation is still read there)
+                min(settled, end),
                 steered_ref=since[0],
                 maker=maker,
                 classified_at=at,
