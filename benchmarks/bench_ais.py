@@ -59,33 +59,22 @@ def measure(repeat: int = REPEAT) -> dict[str, float]:
 
         bare_s = best_of(3, bare)
         ours_s = best_of(3, ours)
-    return {"sentences_per_s": n / ours_s, "pyais_sentences_per_s": n / bare_s, "sentences": n}
+    return {
+        "sentences_per_s": n / ours_s,
+        "pyais_sentences_per_s": n / bare_s,
+        "sentences": n,
+        "published": gateway.published,
+    }
 
 
 def main() -> None:
-    lines = sentences() * REPEAT
-    n = len(lines)
-
-    def bare() -> None:
-        for line in lines:
-            decode(line)
-
-    endpoint = f"tcp/127.0.0.1:{free_port()}"
-    with ZenohOptions(listen=(endpoint,)).open() as session:
-        gateway = Gateway("bench", session, status_period_s=1e12)
-
-        def ours() -> None:
-            for i, line in enumerate(lines):
-                gateway.line(line, float(i))
-
-        bare_s = best_of(3, bare)
-        ours_s = best_of(3, ours)
-    print(f"ais: {n} real single-sentence reports, best of 3, one core")
+    r = measure()
+    print(f"ais: {r['sentences']:.0f} real single-sentence reports, best of 3, one core")
     print(f"  {'':44s}{'sentences/s':>14s}")
-    print(f"  {'pyais.decode alone (baseline)':44s}{n / bare_s:14,.0f}")
-    print(f"  {'gateway: checksum, decode, validate, publish':44s}{n / ours_s:14,.0f}")
-    print(f"  ratio to the bare decode: {bare_s / ours_s:.2f}")
-    print(f"  published {gateway.published:,} Zenoh samples (ais/nmea + positions + statics)")
+    print(f"  {'pyais.decode alone (baseline)':44s}{r['pyais_sentences_per_s']:14,.0f}")
+    print(f"  {'gateway: checksum, decode, validate, publish':44s}{r['sentences_per_s']:14,.0f}")
+    print(f"  ratio to the bare decode: {r['sentences_per_s'] / r['pyais_sentences_per_s']:.2f}")
+    print(f"  published {r['published']:,.0f} Zenoh samples (ais/nmea + positions + statics)")
 
 
 if __name__ == "__main__":

@@ -104,11 +104,16 @@ def outcome(folder: Path) -> dict[str, Any]:
     }
 
 
+def differences(a: dict[str, Any], b: dict[str, Any]) -> list[str]:
+    """The keys of two outcomes that do not agree (the closest pass: within 100 m)."""
+    out = [k for k in a if k != "closest_m" and a[k] != b.get(k)]
+    if abs(a["closest_m"] - b["closest_m"]) > 100.0:
+        out.append("closest_m")
+    return out
+
+
 def agrees(a: dict[str, Any], b: dict[str, Any]) -> bool:
-    close = abs(a["closest_m"] - b["closest_m"]) <= 100.0
-    return close and {k: v for k, v in a.items() if k != "closest_m"} == {
-        k: v for k, v in b.items() if k != "closest_m"
-    }
+    return not differences(a, b)
 
 
 def distributed_speedup(speedups: tuple[float, ...]) -> dict[str, Any]:
@@ -126,9 +131,17 @@ def distributed_speedup(speedups: tuple[float, ...]) -> dict[str, Any]:
                 tried.append({"speedup": s, "error": done.stderr[-400:]})
                 break
             run = json.loads((folder / "outcome.json").read_text())
-            same = agrees(outcome(folder), reference)
+            got = outcome(folder)
+            same = agrees(got, reference)
             tried.append(
                 {"speedup": s, "held": round(run["sim_s"] / run["wall_s"], 1), "agrees": same}
+                | (
+                    {}
+                    if same
+                    else {
+                        "differs": {k: [reference[k], got[k]] for k in differences(reference, got)}
+                    }
+                )
             )
             if not same:
                 break
