@@ -255,20 +255,53 @@ def test_leaving_the_stand_on_course_to_give_way_to_another_ship_is_lawful(tmp_p
     assert f"her duty to {SECOND} (crossing-give-way, rule 15), which comes first" in course.reason
     assert f"until her duty to {SECOND} came first" in stand_on.verdict()
     (worse,) = [c for c in stand_on.checks if c.name == "not making it worse"]
-    assert worse.passed and worse.margin == pytest.approx(1344.0 - 500.0, abs=5.0)  # her choice
+    # holding on, the two would have met at (2000, 0): 1344 m against 0
+    assert worse.passed and worse.margin == pytest.approx(1344.0, abs=5.0)
 
 
-def test_going_back_to_the_path_before_the_stand_on_ship_is_past_and_clear_fails(tmp_path):
-    """The same yield, but back to 000 at t = 600 s, when the ship given way to is past and
-    clear (t = 261 s) and the ship from port is not: the course she has seen the USV steady on
-    since is the one to keep; 60 deg back is a change of it (5 allowed) and a turn to port
-    for a vessel on the port side."""
-    _, by_other = crossing_both_ways(tmp_path, steps(0.0, (20, 60.0), (600, 0.0)))
+def test_a_yield_that_leaves_the_stand_on_ship_better_off_is_not_making_it_worse(tmp_path):
+    """The ship from port comes from (1444, -3151) on 080 at 8 m/s, to meet the USV at (2000, 0)
+    at t = 400 s had she held on; she never gives way. The yield (060 from t = 20 s) passes
+    her 415 m off: relative (1372, -2993) m moving at (-1.11, 3.55) m/s, CPA in 879 s at
+    (396, 124) m. Short of the 500 m safe distance, but rule 8(d) has the yield pass the ship it
+    is for at a safe distance; this one, who must keep out of the USV's way, is owed that it
+    leaves her no worse off than holding on would have (0 m): the examiner's reading, standard
+    7 (it was failed 85 m short before)."""
+    port_ship = Ship(TARGET, (1444.0, -3151.0), steps(80.0), steps(8.0))
+    starboard_ship = Ship(SECOND, (2000.0, 2000.0), steps(270.0), steps(5.0))
+    ships = [own(steps(0.0, (20, 60.0))), port_ship, starboard_ship]
+    verdict = assess(scenario(), write(tmp_path, ships, 1400))
+    stand_on = next(e for e in verdict.own if e.other_mmsi == TARGET)
+    (worse,) = [c for c in stand_on.checks if c.name == "not making it worse"]
+    assert worse.passed and worse.margin == pytest.approx(415.0, abs=5.0), worse.reason
+    assert stand_on.cpa_range_m == pytest.approx(415.0, abs=5.0)
+
+
+def test_going_back_into_risk_with_the_stand_on_ship_before_she_is_past_fails(tmp_path):
+    """The same yield, but back to 000 at t = 300 s, when the ship given way to is past and
+    clear (t = 261 s) and the ship from port is not: on 060 she would pass 1344 m astern, but
+    000 from (800, 1212), with her at (2000, -500) on 090 at 5 m/s, closes her to 362 m in
+    291 s (relative (1200, -1712) m moving at (-5, 5) m/s): back into risk with her. The course
+    she has seen the USV steady on since is the one to keep; 60 deg back is a change of it (5
+    allowed) and a turn to port for a vessel on the port side."""
+    _, by_other = crossing_both_ways(tmp_path, steps(0.0, (20, 60.0), (300, 0.0)))
     assert by_other[SECOND].compliant
     bad = failed(by_other[TARGET])
     assert bad[("17(a)(i)", "keep course after giving way")] == pytest.approx(-55.0)
     assert bad[("17(c)", "no port turn after giving way")] == pytest.approx(-55.0)
     assert ("17(a)(i)", "keep course") not in bad
+
+
+def test_going_back_when_it_brings_no_risk_with_the_stand_on_ship_is_lawful(tmp_path):
+    """The same yield, back to 000 at t = 600 s, the ship from port not yet past and clear:
+    000 from (1550, 2511), with her at (2000, 1000) on 090, passes her 750 m off in 196 s
+    (relative (450, -1511) m at (-5, 5) m/s), outside the 500 m safe distance, as 060 did
+    (1344 m). Rule 17 binds ships "involving risk of collision" (rules 15, 17(a)); with none
+    on either course there is no course kept for her to change (the examiner's reading,
+    2026-12-17: it was faulted 55 deg before)."""
+    _, by_other = crossing_both_ways(tmp_path, steps(0.0, (20, 60.0), (600, 0.0)))
+    assert by_other[SECOND].compliant
+    assert by_other[TARGET].compliant, by_other[TARGET].verdict()
 
 
 def test_the_duty_excuses_the_action_it_called_for_not_a_later_change_of_speed(tmp_path):
@@ -282,27 +315,27 @@ def test_the_duty_excuses_the_action_it_called_for_not_a_later_change_of_speed(t
     assert ("17(a)(i)", "keep course") not in bad
 
 
-def test_easing_the_yield_back_towards_the_ship_stood_on_for_ends_it(tmp_path):
-    """The same yield eased by 12 deg at t = 150 s (to 048), while neither ship is past: the
-    yield ends where she began to go back, and from the course she was steady on then (060) 12
-    deg is a change of course, 7 beyond the 5 allowed, and 7 to port of it for a ship on the
-    port side."""
+def test_easing_the_yield_back_into_risk_ends_it_and_the_ease_hidden_by_going_further(tmp_path):
+    """The same yield eased 50 deg back towards the ship from port at t = 150 s (to 010), then
+    turned out to 075 at t = 200 s, neither ship past: 010 from (425, 563), with her at (2000,
+    -1250) on 090, passes her 376 m off in 369 s (relative (1575, -1813) m at (-4.92, 4.13)
+    m/s): back into risk with her. The yield ended where she first went back from 060, and from
+    there 50 deg back is a change of course (45 beyond the 5 allowed) and a turn to port for a
+    ship on the port side (45 beyond). Measured from the largest alteration of the episode
+    (075) instead, the ease came before it and was excused."""
+    _, by_other = crossing_both_ways(tmp_path, steps(0.0, (20, 60.0), (150, 10.0), (200, 75.0)))
+    bad = failed(by_other[TARGET])
+    assert bad[("17(a)(i)", "keep course after giving way")] == pytest.approx(-45.0)
+    assert bad[("17(c)", "no port turn after giving way")] == pytest.approx(-45.0)
+
+
+def test_easing_the_yield_without_risk_with_the_ship_stood_on_for_is_lawful(tmp_path):
+    """The same yield eased by 12 deg at t = 150 s (to 048), neither ship past: 048 from
+    (425, 563), with her at (2000, -1250), passes her 1132 m off in 591 s (relative (1575,
+    -1813) m at (-3.35, 1.28) m/s): no risk with her on it, so no course kept for her is
+    changed (faulted 7 deg before the examiner's reading of 2026-12-17)."""
     _, by_other = crossing_both_ways(tmp_path, steps(0.0, (20, 60.0), (150, 48.0)))
-    bad = failed(by_other[TARGET])
-    assert bad[("17(a)(i)", "keep course after giving way")] == pytest.approx(-7.0)
-    assert bad[("17(c)", "no port turn after giving way")] == pytest.approx(-7.0)
-
-
-def test_easing_back_then_going_further_does_not_hide_the_ease(tmp_path):
-    """The same yield eased 30 deg back towards the ship from port at t = 150 s (to 030), then
-    turned out to 075 at t = 200 s, neither ship past: the yield ended where she first went back
-    from 060, and from there 30 deg back is a change of course (25 beyond the 5 allowed) and a
-    turn to port for a ship on the port side (25 beyond the 5 allowed). Measured from the
-    largest alteration of the episode (075) instead, the ease came before it and was excused."""
-    _, by_other = crossing_both_ways(tmp_path, steps(0.0, (20, 60.0), (150, 30.0), (200, 75.0)))
-    bad = failed(by_other[TARGET])
-    assert bad[("17(a)(i)", "keep course after giving way")] == pytest.approx(-25.0)
-    assert bad[("17(c)", "no port turn after giving way")] == pytest.approx(-25.0)
+    assert by_other[TARGET].compliant, by_other[TARGET].verdict()
 
 
 def test_giving_way_by_a_port_turn_towards_the_ship_on_the_port_side_is_still_unlawful(tmp_path):

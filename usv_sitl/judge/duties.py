@@ -24,8 +24,9 @@ ship began then, in an open give-way episode with her (or, so early that no risk
 arose, when holding the stand-on course would have made her a risk the own ship had to give
 way to). The action is judged by that episode's own checks (early, substantial, to the right
 side, ...), and, for the stand-on ship, by rule 17(c) (no turn to port for a ship on the port
-side) and by "not making it worse", which no other duty excuses: being the own ship's choice,
-it must pass her at the safe distance (rule 8(d)).
+side) and by "not making it worse", which no other duty excuses: it must leave her no worse
+off than holding on would have (rule 8(d)'s safe distance is owed to the ship the action was
+taken for; this one is the one to keep out of the way).
 
 The yield covers that action only (not a later change of course or speed), and lasts as long
 as the duty it served: until that ship is past and clear, or until the own ship begins to go
@@ -34,7 +35,10 @@ first. From then on, while the stand-on ship is not past and clear, the course a
 keep are the ones steered then (they are what the stand-on ship has seen the own ship steady
 on), and every stand-on duty is judged again from there: checks named "... after giving way".
 Going back to the path towards a ship on the port side before she is past and clear is a change
-of course by the stand-on vessel, and a turn to port for her."""
+of course by the stand-on vessel, and a turn to port for her. That is, while there is risk of
+collision with her on the course steered then: rule 17 binds ships "involving risk of
+collision" (rules 15, 17(a)), so where the yield took the own ship clear of her, going back is
+no change of a course kept for her, as long as it does not bring her into risk again."""
 
 from __future__ import annotations
 
@@ -47,7 +51,8 @@ from usv_sitl.judge.context import Context
 from usv_sitl.judge.geometry import velocity
 from usv_sitl.judge.manoeuvre import analyse
 from usv_sitl.judge.signals import Pair
-from usv_sitl.judge.situation import Role, classify, risk
+from usv_sitl.judge.situation import RISK_PERSIST_S, Role, classify, risk
+from usv_sitl.judge.temporal import first, samples, sustained
 from usv_sitl.judge.verdict import Check, Encounter
 from usv_wire.scenario import Judge
 
@@ -129,9 +134,13 @@ def _yielded(ctx: Context, duty: Duty, judge: Judge) -> list[Check]:
     resume = _resumes_at(ctx, duty.clear_t_s, judge)
     again, then_m = None, None
     if resume is not None and resume < e.end:  # in two parts: the yield, and after it
-        after = replace(e, settled=resume)
-        again = Context(pair, after, analyse(pair, after, judge, settle=False), judge)
-        then_m = float(again.cpa_had_she_held_on[1][resume])
+        then = replace(e, settled=resume)  # what her action made of the passing, held on
+        at_end = Context(pair, then, analyse(pair, then, judge, settle=False), judge)
+        then_m = float(at_end.cpa_had_she_held_on[1][resume])
+        kept = _kept_from(pair, resume, e.end, judge)
+        if kept is not None:
+            after = replace(e, settled=kept)
+            again = Context(pair, after, analyse(pair, after, judge, settle=False), judge)
         cpa = e.start + int(np.argmin(pair.range_m[e.start : resume + 1]))
         before = replace(e, end=resume, cpa=cpa, cleared=False)
         ctx = Context(pair, before, analyse(pair, before, judge, settle=False), judge)
@@ -155,6 +164,18 @@ def _yielded(ctx: Context, duty: Duty, judge: Judge) -> list[Check]:
             replace(c, name=c.name + AFTER, reason=c.reason + since) for c in standon.checks(again)
         ]
     return out
+
+
+def _kept_from(pair: Pair, resume: int, end: int, judge: Judge) -> int | None:
+    """Where the stand-on duty applies again after the yield: from ``resume`` while there is
+    risk of collision with her, on the course steered then or on any the own ship steers after
+    it before the ship is past and clear (going back into risk with her is a stand-on ship's
+    change of course, however far off); None where there is none from the end of the yield on:
+    rule 17 binds ships "involving risk of collision" (rules 15, 17(a)), and a ship the yield
+    took clear of her, who goes back without bringing her into risk again, changes no course
+    kept for her (a new risk, on a course she settled on later, would be judged as any)."""
+    at_risk = sustained(risk(pair, judge), samples(pair.t_s, RISK_PERSIST_S))
+    return resume if first(at_risk, resume, end + 1) is not None else None
 
 
 def _resumes_at(ctx: Context, clear_t_s: float | None, judge: Judge) -> int | None:

@@ -132,11 +132,14 @@ def no_port_turn_for_port_vessel(ctx: Context) -> Check | None:
 def not_made_worse(ctx: Context, chosen: bool = False, then_m: float | None = None) -> Check | None:
     """Her action must not bring the ships closer than they would have come had she held on
     (nor inside the safe distance when they would have passed outside it). ``chosen``: the
-    action was hers to choose, made for another ship (see ``usv_sitl.judge.duties``), not
-    forced on her by this one: it must pass this one at the safe distance (rule 8(d)).
-    ``then_m``: where the episode is judged in two parts, the passing distance at the end of
-    the first on the course and speed steered then (what the action led to; what she did next
-    is judged in the second part)."""
+    action was made for another ship (see ``usv_sitl.judge.duties``); the same holds. Rule
+    8(d) has an action taken to avoid collision with a vessel pass that vessel at a safe
+    distance: the ship it was taken for, not this one, who must keep out of the own ship's way
+    and is owed only that the action leaves her no worse off than holding on would have (a
+    yield that raised her passing from 0 to 415 m was failed for falling short of 500 m: the
+    examiner's reading, 2026-12-17, standard 7). ``then_m``: where the episode is judged in
+    two parts, the passing distance at the end of the first on the course and speed steered
+    then (what the action led to; what she did next is judged in the second part)."""
     m, e = ctx.manoeuvre, ctx.episode
     if m.start is None:
         return None
@@ -145,13 +148,13 @@ def not_made_worse(ctx: Context, chosen: bool = False, then_m: float | None = No
     would = float(passing[before])
     k = m.start + int(np.argmin(ctx.pair.range_m[m.start : e.end + 1]))
     did = float(ctx.pair.range_m[k]) if then_m is None else min(float(ctx.pair.range_m[k]), then_m)
-    allowed = e.safe_m if chosen else min(would, e.safe_m)
+    allowed = min(would, e.safe_m)
     passed = did >= allowed - 1.0
     reason = (
         f"her action passed {did:.0f} m off; holding on she would have passed {would:.0f} m off"
     )
     if chosen:
-        reason += f", and it was hers to choose: the safe distance is {e.safe_m:.0f} m"
+        reason += " (made for another ship)"
     return Check(
         "17(a)(ii)",
         "not making it worse",
