@@ -123,6 +123,21 @@ def test_resume_skips_the_runs_already_done(scenarios, tmp_path):
     assert (tmp_path / "runs" / jobs[0].key / "truth.csv").stat().st_mtime_ns == stamp
 
 
+def test_resume_judges_again_a_run_judged_under_another_standard(scenarios, tmp_path):
+    """A row of another standard of the judge (here one made up, with its verdicts blanked) is
+    judged again from the run's record, not run again: the same verdicts as the first time,
+    under this standard, and the truth untouched."""
+    jobs = expand([scenarios / "short0.toml"], light=True)
+    (first,) = run_all(jobs, tmp_path, workers=1)
+    folder = tmp_path / "runs" / jobs[0].key
+    stamp = (folder / "truth.csv").stat().st_mtime_ns
+    old = {**first, "judge_standard": "0 (long ago)", "violations": None, "encounters": None}
+    (folder / "row.json").write_text(json.dumps(old))
+    (again,) = run_all(jobs, tmp_path, workers=1, resume=True)
+    assert comparable([again]) == comparable([first])
+    assert (folder / "truth.csv").stat().st_mtime_ns == stamp
+
+
 def test_usv_sitl_batch_on_a_folder_writes_the_table(scenarios, tmp_path):
     out = tmp_path / "batch"
     done = subprocess.run(

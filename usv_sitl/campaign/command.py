@@ -36,7 +36,12 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--dask", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://127.0.0.1:8786")
     p.add_argument("--out", type=Path, help="the batch's folder (one run: its run folder)")
-    p.add_argument("--resume", action="store_true", help="skip runs already finished")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="skip runs already finished (those judged under another standard are judged again "
+        "from their record)",
+    )
     p.add_argument("--light", action="store_true", help="no picture per run")
 
 

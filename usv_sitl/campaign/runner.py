@@ -1,6 +1,10 @@
 """One run of a batch: the scenario through ``usv_sitl.batch`` into its run folder, scored by
 the judge, and its row of the batch's table (also written to the folder as ``row.json``, which
-is what ``--resume`` finds). A run that fails gives a row with its error and stops nothing."""
+is what ``--resume`` finds). A run that fails gives a row with its error and stops nothing.
+
+A run found by ``--resume`` that was judged under another standard of the judge is judged again
+from its record (the truth does not change with the judge; the simulation is not run again),
+so that one table never mixes two standards."""
 
 from __future__ import annotations
 
@@ -105,7 +109,8 @@ def _round(x: float | None) -> float | None:
 
 def run_job(job: Job, root: Path, resume: bool = False) -> dict[str, Any]:
     """Run ``job`` into its folder under ``root``; its row (with ``wall_s``), or its error."""
-    if resume and (done := finished(root, job)) is not None:
+    done = finished(root, job) if resume else None
+    if done is not None and done.get("judge_standard") == VERSION:
         return done
     from usv_sitl.launcher import score_folder  # the harness's scoring (imports the judge)
 
@@ -113,10 +118,13 @@ def run_job(job: Job, root: Path, resume: bool = False) -> dict[str, Any]:
     wall0 = time.perf_counter()
     try:
         scenario = job.scenario()
-        folder.mkdir(parents=True, exist_ok=True)
-        (folder / "scenario.toml").write_text(job.text, encoding="utf-8")
-        (folder / ROW).unlink(missing_ok=True)
-        result = batch.run(scenario, folder, job.mode)
+        if done is not None:  # run under another standard: judged again from its record
+            result = batch.BatchResult(arrived=done["arrived"], sim_s=done["sim_s"])
+        else:
+            folder.mkdir(parents=True, exist_ok=True)
+            (folder / "scenario.toml").write_text(job.text, encoding="utf-8")
+            (folder / ROW).unlink(missing_ok=True)
+            result = batch.run(scenario, folder, job.mode)
         summary = score_folder(folder, picture=not job.light)
         row = row_of(job, scenario, summary, result)
     except Exception as exc:  # a run that fails is a row with its error, never the batch's end
