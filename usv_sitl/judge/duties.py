@@ -167,13 +167,13 @@ def _yielded(ctx: Context, duty: Duty, judge: Judge) -> list[Check]:
 
 
 def _kept_from(pair: Pair, resume: int, end: int, judge: Judge) -> int | None:
-    """Where the stand-on duty applies again after the yield: from ``resume`` while there is
-    risk of collision with her, on the course steered then or on any the own ship steers after
-    it before the ship is past and clear (going back into risk with her is a stand-on ship's
-    change of course, however far off); None where there is none from the end of the yield on:
-    rule 17 binds ships "involving risk of collision" (rules 15, 17(a)), and a ship the yield
-    took clear of her, who goes back without bringing her into risk again, changes no course
-    kept for her (a new risk, on a course she settled on later, would be judged as any)."""
+    """Where the stand-on duty applies again after the yield: from ``resume`` if there is risk
+    of collision with her at any time from there until she is past and clear (on the course
+    steered then, or after the own ship went back, or after either ship's later manoeuvre:
+    read strictly, going back into risk with her is a stand-on ship's change of course, however
+    far off); None if there is none: rule 17 binds ships "involving risk of collision" (rules
+    15, 17(a)), and a ship the yield took clear of her, who goes back without bringing her into
+    risk again, changes no course kept for her."""
     at_risk = sustained(risk(pair, judge), samples(pair.t_s, RISK_PERSIST_S))
     return resume if first(at_risk, resume, end + 1) is not None else None
 
