@@ -69,9 +69,11 @@ class Limits:
 
 
 def metres_between(lat1: float, lon1: float, lat2: float, lon2: float) -> float:
-    """Distance between two reports of one ship: on the plane tangent at their mid latitude,
-    within 0.1 % of the geodesic up to 100 km (and larger still beyond: enough to refuse a
-    jump of hundreds of kilometres), at a fraction of a projection's cost per report."""
+    """Distance between two reports of one ship: on the plane tangent to a sphere at their
+    mid latitude, within half a percent of the geodesic on the ellipsoid up to 100 km (the
+    sphere's radius is the mean one; the reach has 500 m of slack), and still of the right
+    order beyond (enough to refuse a jump of hundreds of kilometres), at a fraction of a
+    projection's cost per report."""
     d_lon = (lon2 - lon1 + 180.0) % 360.0 - 180.0
     east = d_lon * math.cos(math.radians(0.5 * (lat1 + lat2)))
     return M_PER_DEG * math.hypot(lat2 - lat1, east)
