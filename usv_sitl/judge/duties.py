@@ -134,13 +134,11 @@ def _yielded(ctx: Context, duty: Duty, judge: Judge) -> list[Check]:
     resume = _resumes_at(ctx, duty.clear_t_s, judge)
     again, then_m = None, None
     if resume is not None and resume < e.end:  # in two parts: the yield, and after it
-        then = replace(e, settled=resume)  # what her action made of the passing, held on
-        at_end = Context(pair, then, analyse(pair, then, judge, settle=False), judge)
-        then_m = float(at_end.cpa_had_she_held_on[1][resume])
-        kept = _kept_from(pair, resume, e.end, judge)
-        if kept is not None:
-            after = replace(e, settled=kept)
-            again = Context(pair, after, analyse(pair, after, judge, settle=False), judge)
+        after = replace(e, settled=resume)
+        at_end = Context(pair, after, analyse(pair, after, judge, settle=False), judge)
+        then_m = float(at_end.cpa_had_she_held_on[1][resume])  # what her action led to
+        if _at_risk_after(pair, resume, e.end, judge):
+            again = at_end
         cpa = e.start + int(np.argmin(pair.range_m[e.start : resume + 1]))
         before = replace(e, end=resume, cpa=cpa, cleared=False)
         ctx = Context(pair, before, analyse(pair, before, judge, settle=False), judge)
@@ -166,16 +164,16 @@ def _yielded(ctx: Context, duty: Duty, judge: Judge) -> list[Check]:
     return out
 
 
-def _kept_from(pair: Pair, resume: int, end: int, judge: Judge) -> int | None:
-    """Where the stand-on duty applies again after the yield: from ``resume`` if there is risk
-    of collision with her at any time from there until she is past and clear (on the course
+def _at_risk_after(pair: Pair, resume: int, end: int, judge: Judge) -> bool:
+    """Whether the stand-on duty applies again after the yield, from ``resume``: there is risk
+    of collision with her at some time from there until she is past and clear (on the course
     steered then, or after the own ship went back, or after either ship's later manoeuvre:
     read strictly, going back into risk with her is a stand-on ship's change of course, however
-    far off); None if there is none: rule 17 binds ships "involving risk of collision" (rules
-    15, 17(a)), and a ship the yield took clear of her, who goes back without bringing her into
-    risk again, changes no course kept for her."""
+    far off). If there is none, it does not: rule 17 binds ships "involving risk of collision"
+    (rules 15, 17(a)), and a ship the yield took clear of her, who goes back without bringing
+    her into risk again, changes no course kept for her."""
     at_risk = sustained(risk(pair, judge), samples(pair.t_s, RISK_PERSIST_S))
-    return resume if first(at_risk, resume, end + 1) is not None else None
+    return first(at_risk, resume, end + 1) is not None
 
 
 def _resumes_at(ctx: Context, clear_t_s: float | None, judge: Judge) -> int | None:
