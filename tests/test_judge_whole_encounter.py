@@ -124,6 +124,34 @@ def test_an_alteration_taken_back_and_made_again_is_not_readily_apparent(tmp_pat
     assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
 
 
+def test_a_second_action_the_other_way_for_a_ship_since_stopped_takes_nothing_back(tmp_path):
+    """A crossing from starboard: a ship 5.1 km off on the starboard bow, on 270 at 5 m/s (both
+    at (3600, 0) at t = 720 s). The USV swings 40 deg to starboard at t = 15 s (10 deg a
+    second) and holds it; the ship stops dead at t = 420 s, 3.6 km up the track and 1.5 km to
+    starboard of it, fine on the USV's new bow (at t = 480 s the USV is at (1859, 1490), 75 m
+    of it made on 000 before the swing: the ship bears 000, 1741 m off). Then the USV swings
+    to 315, 45 deg to port of her settled course, in 8 s, for a ship no longer making way,
+    which on that course she passes about 1240 m off ((1741 + 10) sin 45; 1215 m with the
+    swing's advance). Her action was the 40 deg to starboard, held while the ship
+    made way; the port swing is a second action for an obstacle, not that alteration taken
+    back and made again (rule 8(b)). Standard 7 read the larger of the two (45 to port against
+    40) as the action, and so the starboard one as an alteration taken back by 30 deg."""
+    course = steps(
+        0.0,
+        (15, 10.0),
+        (16, 20.0),
+        (17, 30.0),
+        (18, 40.0),
+        *((480 + k, 40.0 - 10 * (k + 1)) for k in range(8)),
+        (488, -45.0),
+    )
+    crosser = Ship(TARGET, (3600.0, 3600.0), steps(270.0), steps(5.0, (420, 0.0)))
+    e = the_one(verdict_of(tmp_path, [own(course), crosser], seconds=1300, waypoints=LONG))
+    assert e.situation == "crossing-give-way", e.verdict()
+    assert ("8(b)", "not taken back and made again") not in failed(e), e.verdict()
+    assert e.compliant, e.verdict()
+
+
 def test_a_stand_on_ship_turning_into_a_ship_that_would_pass_clear_makes_the_risk(tmp_path):
     """A ship from port on 090 at 5 m/s crosses the USV's track 1.4 km astern of her (980 m at
     the closest had both held on). At t = 380 s, 2.7 km off, the USV turns 30 deg to port,

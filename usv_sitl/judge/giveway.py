@@ -134,7 +134,7 @@ def readily_apparent(ctx: Context, size: Check) -> Check | None:
         return None
     j, m = ctx.judge, ctx.manoeuvre
     if size.unit == "deg":
-        side = m.main_side()
+        side = m.main_side(j.substantial_course_deg)
         onset = m.onset(side, j.substantial_course_deg)
         assert onset is not None
         swing = m.swing(side, j.substantial_course_deg, onset[0], onset[1])
@@ -176,7 +176,7 @@ def not_taken_back(ctx: Context) -> Check | None:
     if m.start is None:
         return None
     stop = e.end + 1
-    side = m.main_side()
+    side = m.main_side(j.substantial_course_deg)
     course_depth, ci = reversal(side * m.alteration_deg[m.start : stop])
     cut = (1.0 - m.held_speed_m_s[m.start : stop] / max(m.speed_ref_m_s, 0.1)) * 100.0
     speed_depth, si = reversal(cut)
@@ -302,7 +302,7 @@ def held(ctx: Context, rule: str, size: Check) -> Check | None:
     until = e.end if e.cleared else e.end + 1
     n = len(p)
     if size.unit == "deg":
-        side = m.main_side()
+        side = m.main_side(j.substantial_course_deg)
         reached = m.reached(side, j.substantial_course_deg)
         if reached is None:
             return None

@@ -55,7 +55,14 @@ class Manoeuvre:
         k = int(np.argmax(span))
         return float(span[k]), self.ref + k
 
-    def main_side(self) -> float:
+    def main_side(self, degrees: float) -> float:
+        """The side of her action: that of the alteration which first reached ``degrees`` (an
+        alteration made later the other way, as for a ship that has since stopped, is a second
+        action, and does not make the first one "taken back"); the larger side where neither
+        reached it."""
+        reached = [(r, s) for s in (1.0, -1.0) if (r := self.reached(s, degrees)) is not None]
+        if reached:
+            return min(reached)[1]
         return 1.0 if self.largest(1.0)[0] >= self.largest(-1.0)[0] else -1.0
 
     def reached(self, side: float, degrees: float) -> int | None:

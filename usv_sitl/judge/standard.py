@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, situation, standon, steered
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "7 (2026-12-17)"
+VERSION = "8 (2026-12-22)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
