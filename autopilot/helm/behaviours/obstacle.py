@@ -1,8 +1,13 @@
 """A stationary ship (stopped, at anchor, moored, aground) is an obstacle, passed at her safe
 distance (the safe-passing behaviour) and on one side: once the own ship has chosen to leave
 her to port or to starboard, candidates that would pass her on the other side within twice her
-safe distance are vetoed, so that the own ship does not weave across her as the cheapest way
-round changes from one tick to the next. The side chosen is this behaviour's to remember."""
+safe distance are vetoed, and those that would pass her on the other side further off cost
+more than any way round on the chosen side (``SIDE_COST``), so that the own ship does not weave
+across her as the cheapest way round changes from one tick to the next: a give-way USV that
+had turned 35 deg to starboard for a head-on ship which then stopped on her path crossed to
+the other side of her, 1.3 km off, then back, then across again (35, 315, 25, 350 deg), as the
+path's pull and the room left changed places. The side chosen is this behaviour's to
+remember."""
 
 from __future__ import annotations
 
@@ -10,6 +15,10 @@ from autopilot.colregs.situations import Situation
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.opinion import DEPARTURE, Choice, HelmContext, Opinion
 from autopilot.helm.space import passing_side
+
+#: Passing her on the other side: dearer than any difference of path and room costs (each at
+#: most 1), so taken only where the chosen side is vetoed
+SIDE_COST = 2.0
 
 
 class PassObstacle(Quiet):
@@ -35,13 +44,16 @@ class PassObstacle(Quiet):
                 chosen = float(side[now]) if now is not None and side[now] != 0.0 else None
             if chosen is None:
                 continue
-            near = ctx.predictions[e.mmsi].passing_m < 2.0 * c.safe_m
+            p = ctx.predictions[e.mmsi]
+            other = (side != chosen) & (p.tcpa_s > 0.0)  # still to be passed, on the other side
+            near = p.passing_m < 2.0 * c.safe_m
             where = "starboard" if chosen > 0 else "port"
             out.append(
                 Opinion(
                     f"obstacle {e.mmsi}",
                     "8",
-                    veto=(side != chosen) & near,
+                    veto=other & near,
+                    cost=SIDE_COST * other,
                     relax=DEPARTURE,
                     why=f"obstacle {e.mmsi}: keep her to {where}",
                 )
