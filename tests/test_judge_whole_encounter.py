@@ -306,3 +306,21 @@ def test_a_course_settled_only_after_the_episode_is_measured_within_it():
     verdict = assess(scenario, rec)
     assert {e.other_mmsi for e in verdict.others} == {rec.own_mmsi}
     assert all(e.checks for e in verdict.own)
+
+
+def test_a_risk_read_only_while_her_course_made_good_still_carries_a_turn_is_none(tmp_path):
+    """The USV on 045 at 5 m/s turns to 000 at t = 60 s, as planned, for a ship from starboard
+    on 270 at 6 m/s that would pass 1.42 km off on 045 and 1.37 km off on 000 (worked by hand
+    from where they are at t = 75 s: 4157 m north and 7122 m east of her). The course she makes
+    good over the judge's 30 s passes through 022.5, on which the two would meet (placed so),
+    for some 10 s: she never steered it, and no risk is read from it. Read there, it was a risk
+    of her own making and her turn a port alteration for a crossing ship (the paper's scenario,
+    seen from the judge, once its coasters stopped swaying: 173 m on the blend, 1.28 km on the
+    course she steadied on)."""
+    at_75 = (212.13 + 75.0, 212.13)  # 60 s on 045, 15 s on 000
+    ship = Ship(TARGET, (at_75[0] + 4157.0, at_75[1] + 7122.0 + 75.0 * 6.0), steps(270.0), steps(6.0))
+    plan = "[[0.0, 0.0], [212.13, 212.13], [8000.0, 212.13]]"
+    verdict = verdict_of(tmp_path, [own(steps(45.0, (60, 0.0))), ship], 1500, waypoints=plan)
+    mine = [e for e in verdict.own if TARGET in (e.other_mmsi, e.subject_mmsi)]
+    assert all(not e.violations for e in mine), [e.verdict() for e in mine]
+    assert not any("her own making" in e.reading for e in mine), [e.verdict() for e in mine]

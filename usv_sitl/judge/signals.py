@@ -10,7 +10,14 @@ from functools import cached_property
 
 import numpy as np
 
-from usv_sitl.judge.geometry import bearing_deg, closest_approach, to_body, velocity, wrap360
+from usv_sitl.judge.geometry import (
+    bearing_deg,
+    closest_approach,
+    to_body,
+    velocity,
+    wrap180,
+    wrap360,
+)
 from usv_sitl.judge.steered import Motion, Plan, Steered, held_from, steered
 from usv_sitl.record import Record
 from usv_wire.scenario import Judge
@@ -32,6 +39,9 @@ STATUS_NAMES = {
 
 
 MADE_GOOD_S = 30.0
+#: Her heading moved by more than this within the last ``MADE_GOOD_S``: her course made good
+#: still carries the turn, a blend of the course she left and the one she steers
+IN_TURN_DEG = 10.0
 
 
 def made_good(t: np.ndarray, north: np.ndarray, east: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -105,6 +115,14 @@ class Track:
     def velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """North and east velocity made good."""
         return velocity(self.course_made_good_deg, self.speed_made_good_m_s)
+
+    @cached_property
+    def in_turn(self) -> np.ndarray:
+        """At each sample, whether her course made good still carries a turn (her heading
+        moved by more than ``IN_TURN_DEG`` over the ``MADE_GOOD_S`` it is made good over)."""
+        k = max(1, samples_in(self.t_s, MADE_GOOD_S))
+        before = self.heading_deg[np.clip(np.arange(len(self.t_s)) - k, 0, None)]
+        return np.abs(wrap180(self.heading_deg - before)) > IN_TURN_DEG
 
     @property
     def motion(self) -> Motion:

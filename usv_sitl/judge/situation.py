@@ -35,7 +35,7 @@ from usv_sitl.judge import signals as sig
 from usv_sitl.judge.geometry import distance_after, wrap180
 from usv_sitl.judge.signals import Pair
 from usv_sitl.judge.steered import Motion, before_the_turn, passing
-from usv_sitl.judge.temporal import first, samples, sustained
+from usv_sitl.judge.temporal import first, runs_touching, samples, sustained
 from usv_wire.scenario import Judge
 
 KN = 1852.0 / 3600.0
@@ -392,8 +392,11 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
     (:func:`risk_as_steered`)."""
     n = len(pair)
     persist = samples(pair.t_s, RISK_PERSIST_S)
-    actual = sustained(risk(pair, judge), persist)
-    as_steered = sustained(risk_as_steered(pair, judge), persist)
+    # a risk read only while either ship's course made good still carries a turn is read on
+    # a course neither steered (a blend of the one she left and the one she steers): none
+    steady = ~(pair.subject.in_turn | pair.other.in_turn)
+    actual = sustained(runs_touching(risk(pair, judge), steady), persist)
+    as_steered = sustained(runs_touching(risk_as_steered(pair, judge), steady), persist)
     latest_action = np.maximum(pair.subject.steered.since, pair.other.steered.since)
     who_overtakes = overtaking(pair, judge)
     out: list[Episode] = []

@@ -14,11 +14,11 @@ from typing import Any
 
 import msgspec
 
-from usv_sitl.judge import giveway, manoeuvre, situation, standon, steered
+from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, steered
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "8 (2026-12-22)"
+VERSION = "9 (2026-12-24)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -116,6 +116,20 @@ FIXED: tuple[Fixed, ...] = (
         situation.RISK_PERSIST_S,
         "s",
         "risk for this long before it counts (a flicker of geometry is not one)",
+    ),
+    Fixed(
+        "course made good over",
+        signals.MADE_GOOD_S,
+        "s",
+        "what a plot gives as her course and speed: the last 30 s of her track",
+    ),
+    Fixed(
+        "in a turn",
+        signals.IN_TURN_DEG,
+        "deg",
+        "her heading moved this much within that time: her course made good still carries "
+        "the turn, and a risk read only then, on a blend of the course she left and the one "
+        "she steers, is none",
     ),
     Fixed(
         "steady",

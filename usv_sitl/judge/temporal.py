@@ -60,6 +60,15 @@ def sustained(mask: np.ndarray, samples: int) -> np.ndarray:
     return np.concatenate([run, np.zeros(samples - 1, dtype=bool)])
 
 
+def runs_touching(mask: np.ndarray, keep: np.ndarray) -> np.ndarray:
+    """``mask`` with each of its runs (of consecutive True) kept whole if it holds a ``keep``
+    sample anywhere, dropped whole if it holds none."""
+    starts = mask & ~np.concatenate([[False], mask[:-1]])
+    label = np.cumsum(starts) * mask  # 1, 2, ... per run, 0 outside
+    kept = np.unique(label[mask & keep])
+    return mask & np.isin(label, kept[kept > 0])
+
+
 def window(n: int, start: int, stop: int) -> np.ndarray:
     """The mask of samples ``[start, stop)`` of ``n``."""
     mask = np.zeros(n, dtype=bool)
