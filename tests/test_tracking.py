@@ -485,7 +485,9 @@ def test_a_first_report_at_drift_speed_starts_as_drifting_one_under_way_as_movin
 def test_many_tracks_are_predicted_as_each_alone():
     """The batched prediction of a planner tick (``predicted_many``, arrays over tracks) is the
     per-track one (``ManoeuvringIMM.predicted``), for few tracks and for many, and the batched
-    model matrices are those of ``_model_matrices`` exactly."""
+    model matrices are those of ``_model_matrices`` to rounding (numpy's vectorised ``exp``
+    and ``math.exp`` may differ in the last bit, and ``1 - exp(-dt / tau)`` carries that
+    difference into a 1e-5 s entry as 2e-15: numpy 2.4 does)."""
     from autopilot.tracking.filters import (
         FEW_TRACKS,
         ManoeuvringIMM,
@@ -500,7 +502,7 @@ def test_many_tracks_are_predicted_as_each_alone():
     many = _model_matrices_many(dts, *args)
     for k, dt in enumerate(dts):
         for a, b in zip(_model_matrices(float(dt), *args), many, strict=True):
-            np.testing.assert_array_equal(a, b[k])
+            np.testing.assert_allclose(a, b[k], rtol=1e-13, atol=1e-13)
     rng = np.random.default_rng(3)
     filters = []
     for _ in range(FEW_TRACKS + 4):
