@@ -35,17 +35,26 @@ class DisturbanceSpec:
     def sigmas(self) -> tuple[float, float, float]:
         return (self.sigma_u_m_s2, self.sigma_v_m_s2, self.sigma_r_rad_s2)
 
-    def froude_scaled(self, length_ratio: float) -> DisturbanceSpec:
+    def on_hull(self, length_ratio: float) -> DisturbanceSpec:
         """The same sea felt by a hull ``length_ratio`` times longer than the reference USV.
 
-        Under Froude similarity linear accelerations are unchanged, angular accelerations and
-        frequencies scale with ``1 / length_ratio`` and ``1 / sqrt(length_ratio)``.
-        """
+        The sea is the same, so its spectrum (``omega_rad_s``) is; what it does to the hull is
+        not. The forces that move a hull about its course (wind on the windage, the drift of the
+        waves along the waterline) grow with her area, ``length_ratio`` squared, her mass with
+        her volume, cubed: the linear accelerations scale with ``1 / length_ratio``, the angular
+        ones (a force times a lever over an inertia) with ``1 / length_ratio`` squared.
+
+        Froude similarity, used here before, keeps the accelerations and slows the spectrum by
+        ``sqrt(length_ratio)``: that is the sea of a scale model, ten times higher for a hull
+        ten times longer, and in it an 80 m coaster swayed 0.38 m/s rms, three times the 8 m
+        USV (0.12 m/s): steady on her heading at 2 m/s, her course over ground wandered by 10
+        deg rms over minutes, and a stopped one drifted about at 0.7 kn in every direction. In
+        the same sea now she sways 0.035 m/s (1 deg of course over ground at 2 m/s)."""
         return DisturbanceSpec(
-            sigma_u_m_s2=self.sigma_u_m_s2,
-            sigma_v_m_s2=self.sigma_v_m_s2,
-            sigma_r_rad_s2=self.sigma_r_rad_s2 / length_ratio,
-            omega_rad_s=self.omega_rad_s / math.sqrt(length_ratio),
+            sigma_u_m_s2=self.sigma_u_m_s2 / length_ratio,
+            sigma_v_m_s2=self.sigma_v_m_s2 / length_ratio,
+            sigma_r_rad_s2=self.sigma_r_rad_s2 / length_ratio**2,
+            omega_rad_s=self.omega_rad_s,
             zeta=self.zeta,
             enabled=self.enabled,
         )

@@ -54,7 +54,7 @@ def disturbance_spec(env: Environment, length_m: float) -> DisturbanceSpec:
         zeta=env.zeta,
         enabled=env.disturbances,
     )
-    return base.froude_scaled(length_m / TELEMETRON_USV.length_m)
+    return base.on_hull(length_m / TELEMETRON_USV.length_m)
 
 
 class World:

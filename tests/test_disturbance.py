@@ -13,6 +13,8 @@ from sitl_plant.disturbance import (
     intensity_for,
     shaping_matrices,
 )
+from sitl_plant.stepper import HelmCommand, VesselStepper
+from sitl_plant.vessels import TELEMETRON_USV, TRAFFIC_SHIP
 
 
 def test_intensity_gives_the_requested_stationary_variance():
@@ -51,3 +53,31 @@ def test_same_seed_same_noise_and_off_means_zero():
     assert [a.step() for _ in range(100)] == [b.step() for _ in range(100)]
     off = Disturbance(DisturbanceSpec(enabled=False), 0.1, np.random.default_rng(3))
     assert {off.step() for _ in range(10)} == {(0.0, 0.0, 0.0)}
+
+
+def sway_rms(params, spec: DisturbanceSpec, speed_m_s: float, seconds: float = 1800.0) -> float:
+    """The rms sway velocity of a hull held on 000 at ``speed_m_s`` (after 300 s to settle)."""
+    stepper = VesselStepper(params, (0.0, 0.0, 0.0, speed_m_s, 0.0, 0.0), spec, np.random.default_rng(1))
+    command = HelmCommand(speed_m_s=speed_m_s, heading_rad=0.0)
+    sway = []
+    for k in range(int(seconds / stepper.dt)):
+        state = stepper.step(command)
+        if k * stepper.dt > 300.0:
+            sway.append(state[4])
+    return float(np.sqrt(np.mean(np.square(sway))))
+
+
+def test_in_the_same_sea_a_coaster_sways_less_than_the_usv():
+    """The sea that sways the 8 m USV about 0.12 m/s rms moves an 80 m coaster less, not more:
+    wind and wave drift grow with her area, her mass with her volume (one tenth of the
+    acceleration here). Read as a scale model's sea (Froude-scaled, ten times higher for ten
+    times the length), she swayed 0.38 m/s, three times the USV: her course over ground
+    wandered 10 deg rms at 2 m/s."""
+    sea = DisturbanceSpec()
+    ratio = TRAFFIC_SHIP.length_m / TELEMETRON_USV.length_m
+    usv = sway_rms(TELEMETRON_USV, sea, 5.0)
+    coaster = sway_rms(TRAFFIC_SHIP, sea.on_hull(ratio), 5.0)
+    assert 0.05 < usv < 0.3
+    assert coaster < 0.5 * usv
+    # her course over ground at 2 m/s wanders by less than 2 deg rms (atan(0.07 / 2) = 2 deg)
+    assert sway_rms(TRAFFIC_SHIP, sea.on_hull(ratio), 2.0) < 0.07

@@ -104,7 +104,7 @@ class Target(_Table, frozen=True):
 class Environment(_Table, frozen=True):
     """Eq. 2-3 disturbances, given as the stationary std of the accelerations on the USV.
 
-    Other hulls feel the same sea, Froude-scaled (see ``sitl_plant.disturbance``).
+    Other hulls feel the same sea, less as they are larger (``DisturbanceSpec.on_hull``).
     """
 
     disturbances: bool = True
