@@ -324,3 +324,19 @@ def test_a_risk_read_only_while_her_course_made_good_still_carries_a_turn_is_non
     mine = [e for e in verdict.own if TARGET in (e.other_mmsi, e.subject_mmsi)]
     assert all(not e.violations for e in mine), [e.verdict() for e in mine]
     assert not any("her own making" in e.reading for e in mine), [e.verdict() for e in mine]
+
+
+def test_a_ship_that_keeps_turning_is_at_risk_all_the_same(tmp_path):
+    """The USV weaves 20 deg either side of 000 every 20 s from the start (her heading ranges
+    over 40 deg in any 30 s) straight at a head-on ship 14 km off on 180, both at 5 m/s: on her
+    mean course the risk arises at 12 km (t = 200 s) and they meet at t = 1400 s, 34 m apart
+    at most. A risk read while a course made good carries a turn is set aside only as long as
+    a blend of two courses can last (30 s): a helm that never steadies does not hide a risk
+    from the judge by it."""
+    flips = [(float(t), 20.0 if (t // 20) % 2 == 0 else -20.0) for t in range(20, 1500, 20)]
+    head_on_ship = Ship(TARGET, (14000.0, 0.0), steps(180.0), steps(5.0))
+    verdict = verdict_of(tmp_path, [own(steps(20.0, *flips)), head_on_ship], 1500, waypoints=LONG)
+    mine = [e for e in verdict.own if TARGET in (e.other_mmsi, e.subject_mmsi)]
+    at_risk = [e for e in mine if "before any risk" not in e.reading]  # not an early action only
+    assert at_risk and at_risk[0].first_risk_t_s < 400.0, [e.verdict() for e in mine]
+    assert not at_risk[0].compliant, at_risk[0].verdict()

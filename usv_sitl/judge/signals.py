@@ -119,10 +119,15 @@ class Track:
     @cached_property
     def in_turn(self) -> np.ndarray:
         """At each sample, whether her course made good still carries a turn (her heading
-        moved by more than ``IN_TURN_DEG`` over the ``MADE_GOOD_S`` it is made good over)."""
+        ranged over more than ``IN_TURN_DEG`` in the ``MADE_GOOD_S`` it is made good over)."""
+        n = len(self.t_s)
         k = max(1, samples_in(self.t_s, MADE_GOOD_S))
-        before = self.heading_deg[np.clip(np.arange(len(self.t_s)) - k, 0, None)]
-        return np.abs(wrap180(self.heading_deg - before)) > IN_TURN_DEG
+        if n < 2:
+            return np.zeros(n, dtype=bool)
+        heading = np.degrees(np.unwrap(np.radians(self.heading_deg)))
+        padded = np.concatenate([np.full(k, heading[0]), heading])
+        windows = np.lib.stride_tricks.sliding_window_view(padded, k + 1)
+        return np.ptp(windows, axis=1) > IN_TURN_DEG
 
     @property
     def motion(self) -> Motion:

@@ -393,10 +393,12 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
     n = len(pair)
     persist = samples(pair.t_s, RISK_PERSIST_S)
     # a risk read only while either ship's course made good still carries a turn is read on
-    # a course neither steered (a blend of the one she left and the one she steers): none
+    # a course neither steered (a blend of the one she left and the one she steers): none,
+    # unless it lasts longer than a blend can (a ship that keeps turning is at risk all the same)
     steady = ~(pair.subject.in_turn | pair.other.in_turn)
-    actual = sustained(runs_touching(risk(pair, judge), steady), persist)
-    as_steered = sustained(runs_touching(risk_as_steered(pair, judge), steady), persist)
+    blend = samples(pair.t_s, sig.MADE_GOOD_S)
+    actual = sustained(runs_touching(risk(pair, judge), steady, blend), persist)
+    as_steered = sustained(runs_touching(risk_as_steered(pair, judge), steady, blend), persist)
     latest_action = np.maximum(pair.subject.steered.since, pair.other.steered.since)
     who_overtakes = overtaking(pair, judge)
     out: list[Episode] = []

@@ -127,9 +127,9 @@ FIXED: tuple[Fixed, ...] = (
         "in a turn",
         signals.IN_TURN_DEG,
         "deg",
-        "her heading moved this much within that time: her course made good still carries "
-        "the turn, and a risk read only then, on a blend of the course she left and the one "
-        "she steers, is none",
+        "her heading ranged over this much within that time: her course made good still "
+        "carries the turn, and a risk read only then, on a blend of the course she left and "
+        "the one she steers, is none, unless it lasts longer than such a blend can (that time)",
     ),
     Fixed(
         "steady",

@@ -60,12 +60,13 @@ def sustained(mask: np.ndarray, samples: int) -> np.ndarray:
     return np.concatenate([run, np.zeros(samples - 1, dtype=bool)])
 
 
-def runs_touching(mask: np.ndarray, keep: np.ndarray) -> np.ndarray:
+def runs_touching(mask: np.ndarray, keep: np.ndarray, longer_than: int) -> np.ndarray:
     """``mask`` with each of its runs (of consecutive True) kept whole if it holds a ``keep``
-    sample anywhere, dropped whole if it holds none."""
+    sample anywhere or is more than ``longer_than`` samples long, dropped whole otherwise."""
     starts = mask & ~np.concatenate([[False], mask[:-1]])
     label = np.cumsum(starts) * mask  # 1, 2, ... per run, 0 outside
-    kept = np.unique(label[mask & keep])
+    lengths = np.bincount(label)
+    kept = np.union1d(label[mask & keep], np.nonzero(lengths > longer_than)[0])
     return mask & np.isin(label, kept[kept > 0])
 
 
