@@ -57,7 +57,9 @@ def test_same_seed_same_noise_and_off_means_zero():
 
 def sway_rms(params, spec: DisturbanceSpec, speed_m_s: float, seconds: float = 1800.0) -> float:
     """The rms sway velocity of a hull held on 000 at ``speed_m_s`` (after 300 s to settle)."""
-    stepper = VesselStepper(params, (0.0, 0.0, 0.0, speed_m_s, 0.0, 0.0), spec, np.random.default_rng(1))
+    stepper = VesselStepper(
+        params, (0.0, 0.0, 0.0, speed_m_s, 0.0, 0.0), spec, np.random.default_rng(1)
+    )
     command = HelmCommand(speed_m_s=speed_m_s, heading_rad=0.0)
     sway = []
     for k in range(int(seconds / stepper.dt)):

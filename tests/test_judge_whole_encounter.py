@@ -318,7 +318,9 @@ def test_a_risk_read_only_while_her_course_made_good_still_carries_a_turn_is_non
     seen from the judge, once its coasters stopped swaying: 173 m on the blend, 1.28 km on the
     course she steadied on)."""
     at_75 = (212.13 + 75.0, 212.13)  # 60 s on 045, 15 s on 000
-    ship = Ship(TARGET, (at_75[0] + 4157.0, at_75[1] + 7122.0 + 75.0 * 6.0), steps(270.0), steps(6.0))
+    ship = Ship(
+        TARGET, (at_75[0] + 4157.0, at_75[1] + 7122.0 + 75.0 * 6.0), steps(270.0), steps(6.0)
+    )
     plan = "[[0.0, 0.0], [212.13, 212.13], [8000.0, 212.13]]"
     verdict = verdict_of(tmp_path, [own(steps(45.0, (60, 0.0))), ship], 1500, waypoints=plan)
     mine = [e for e in verdict.own if TARGET in (e.other_mmsi, e.subject_mmsi)]
@@ -340,3 +342,18 @@ def test_a_ship_that_keeps_turning_is_at_risk_all_the_same(tmp_path):
     at_risk = [e for e in mine if "before any risk" not in e.reading]  # not an early action only
     assert at_risk and at_risk[0].first_risk_t_s < 400.0, [e.verdict() for e in mine]
     assert not at_risk[0].compliant, at_risk[0].verdict()
+
+
+def test_a_turn_into_close_quarters_is_no_blend(tmp_path):
+    """A head-on coaster on 180 at 8.5 m/s, 6 km ahead and 550 m to starboard of the USV on
+    000 at 5 m/s, would pass 550 m off. At t = 429 s, about 590 m off, the USV turns 45 deg to
+    starboard, towards her, and they pass some 470 m apart (dead reckoning at 1 Hz), inside the
+    safe distance, all within the 30 s her course made good carries the turn. On the course she
+    steers from the turn on the risk is there: it is hers (rules 2(a), 8(d)), not a blend
+    (the examiner found it hidden by the first writing of standard 9)."""
+    coaster = Ship(TARGET, (6000.0, 550.0), steps(180.0), steps(8.5))
+    verdict = verdict_of(tmp_path, [own(steps(0.0, (429, 45.0))), coaster], 700, waypoints=LONG)
+    mine = [e for e in verdict.own if TARGET in (e.other_mmsi, e.subject_mmsi)]
+    assert mine, "no episode"
+    failing = {(c.rule, c.name) for e in mine for c in e.violations}
+    assert ("8(d)", "safe distance") in failing, [e.verdict() for e in mine]

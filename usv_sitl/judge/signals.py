@@ -15,7 +15,6 @@ from usv_sitl.judge.geometry import (
     closest_approach,
     to_body,
     velocity,
-    wrap180,
     wrap360,
 )
 from usv_sitl.judge.steered import Motion, Plan, Steered, held_from, steered
@@ -128,6 +127,12 @@ class Track:
         padded = np.concatenate([np.full(k, heading[0]), heading])
         windows = np.lib.stride_tricks.sliding_window_view(padded, k + 1)
         return np.ptp(windows, axis=1) > IN_TURN_DEG
+
+    @property
+    def on_head(self) -> Motion:
+        """Where she is, moving along her heading at her speed now: the course she steers,
+        which a turn's course made good has not yet come round to."""
+        return Motion(self.north_m, self.east_m, *velocity(self.heading_deg, self.sog_m_s))
 
     @property
     def motion(self) -> Motion:

@@ -394,8 +394,10 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
     persist = samples(pair.t_s, RISK_PERSIST_S)
     # a risk read only while either ship's course made good still carries a turn is read on
     # a course neither steered (a blend of the one she left and the one she steers): none,
-    # unless it lasts longer than a blend can (a ship that keeps turning is at risk all the same)
+    # unless it is there on the courses both steer now too (a turn into close quarters is no
+    # blend), or lasts longer than a blend can (a ship that keeps turning is at risk all the same)
     steady = ~(pair.subject.in_turn | pair.other.in_turn)
+    steady |= risk_on(pair, judge, pair.subject.on_head, pair.other.on_head)
     blend = samples(pair.t_s, sig.MADE_GOOD_S)
     actual = sustained(runs_touching(risk(pair, judge), steady, blend), persist)
     as_steered = sustained(runs_touching(risk_as_steered(pair, judge), steady, blend), persist)

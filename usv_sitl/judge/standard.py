@@ -129,7 +129,8 @@ FIXED: tuple[Fixed, ...] = (
         "deg",
         "her heading ranged over this much within that time: her course made good still "
         "carries the turn, and a risk read only then, on a blend of the course she left and "
-        "the one she steers, is none, unless it lasts longer than such a blend can (that time)",
+        "the one she steers, is none, unless it is there on the courses both steer now as "
+        "well or lasts longer than such a blend can (that time)",
     ),
     Fixed(
         "steady",
