@@ -65,10 +65,11 @@ def samples_in(t: np.ndarray, seconds: float) -> int:
 @dataclass(frozen=True)
 class Track:
     """One vessel's truth series. Course and speed made good over the last ``MADE_GOOD_S``,
-    from the positions, are what the CPA is computed from: an 80 m ship at 3 m/s yaws +-7 deg in
-    the default sea, and her instantaneous COG would move a CPA 10 minutes away by hundreds of
-    metres from one second to the next; an examiner plots the course she makes good. Speed
-    checks (kept, reduced) read the recorded speed; alterations read the heading."""
+    from the positions, are what the CPA is computed from: in a seaway a ship yaws and sways
+    (a slow one's course over ground by several degrees, in the sea a scenario's
+    ``[environment]`` may set), and her instantaneous COG would move a CPA 10 minutes away by
+    hundreds of metres from one second to the next; an examiner plots the course she makes
+    good. Speed checks (kept, reduced) read the recorded speed; alterations read the heading."""
 
     mmsi: int
     role: str
