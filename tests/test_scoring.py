@@ -118,3 +118,27 @@ def test_a_start_up_speed_dip_is_not_the_action(tmp_path):
     (early,) = [c for c in e["episodes"][0]["checks"] if c["name"] == "early"]
     assert early["t_s"] == 19.0  # the turn (its last sample on the old course), not the dip
     assert e["compliant"], e["verdict"]
+
+
+def test_tracks_at_any_phase_of_the_truth_are_scored(tmp_path):
+    """Tracks published 0.1 s after each truth second (as through the processes): each is
+    scored against the truth sample 0.1 s before it, not skipped for the one 0.9 s after. The
+    target is at (4 t, 0); the track 3 m east of her, the one report at t = 0 from where she
+    was: in the waiting periods the track is 3 m off, the report held 4 t off."""
+    rec = write_truth(
+        tmp_path, lambda t: (5.0 * t, 0.0, 0.0, 5.0), lambda t: (4.0 * t, 0.0, 0.0, 4.0), 20
+    )
+    times = [k + 0.1 for k in range(2, 12)]
+    rec.tracks = {
+        211000001: {
+            "t_s": times,
+            "north_m": [4.0 * (t - 0.1) for t in times],
+            "east_m": [3.0] * len(times),
+        }
+    }
+    rec.reports = {211000001: [(0.0, 0.0, 0.0)]}
+    scores = scoring.tracking_scores(rec)
+    assert scores["samples"] == len(times)
+    assert scores["track_waiting_rms_m"] == 3.0
+    held = math.sqrt(sum((4.0 * (t - 0.1)) ** 2 for t in times) / len(times))
+    assert scores["last_report_hold_waiting_rms_m"] == round(held, 2)

@@ -125,9 +125,14 @@ def tracking_scores(rec: Record) -> dict[str, float | None]:
         truth = _series(rec, mmsi)
         reports = rec.reports.get(mmsi, [])
         report_t = np.array([r[0] for r in reports])
+        times = truth["t_s"]
         for t, n, e in zip(tr["t_s"], tr["north_m"], tr["east_m"], strict=True):
-            i = int(np.searchsorted(truth["t_s"], t))
-            if i >= len(truth["t_s"]) or abs(truth["t_s"][i] - t) > 0.6:
+            # the truth sample nearest the track's: tracks published through the processes
+            # come at any phase of the plant's 1 Hz truth (0.1 s after each, or 0.9 before)
+            i = int(np.searchsorted(times, t))
+            if i > 0 and (i == len(times) or t - times[i - 1] < times[i] - t):
+                i -= 1
+            if i >= len(times) or abs(times[i] - t) > 0.6:
                 continue
             tn, te = truth["north_m"][i], truth["east_m"][i]
             err = math.hypot(n - tn, e - te)
