@@ -10,13 +10,7 @@ from functools import cached_property
 
 import numpy as np
 
-from usv_sitl.judge.geometry import (
-    bearing_deg,
-    closest_approach,
-    to_body,
-    velocity,
-    wrap360,
-)
+from usv_sitl.judge.geometry import bearing_deg, closest_approach, to_body, velocity, wrap360
 from usv_sitl.judge.steered import Motion, Plan, Steered, held_from, steered
 from usv_sitl.record import Record
 from usv_wire.scenario import Judge
@@ -38,8 +32,8 @@ STATUS_NAMES = {
 
 
 MADE_GOOD_S = 30.0
-#: Her heading moved by more than this within the last ``MADE_GOOD_S``: her course made good
-#: still carries the turn, a blend of the course she left and the one she steers
+#: Her heading ranged over more than this within the last ``MADE_GOOD_S``: her course made
+#: good still carries the turn, a blend of the course she left and the one she steers
 IN_TURN_DEG = 10.0
 
 

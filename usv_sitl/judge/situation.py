@@ -396,11 +396,11 @@ def episodes(pair: Pair, judge: Judge) -> list[Episode]:
     # a course neither steered (a blend of the one she left and the one she steers): none,
     # unless it is there on the courses both steer now too (a turn into close quarters is no
     # blend), or lasts longer than a blend can (a ship that keeps turning is at risk all the same)
-    steady = ~(pair.subject.in_turn | pair.other.in_turn)
-    steady |= risk_on(pair, judge, pair.subject.on_head, pair.other.on_head)
+    no_blend = ~(pair.subject.in_turn | pair.other.in_turn)
+    no_blend |= risk_on(pair, judge, pair.subject.on_head, pair.other.on_head)
     blend = samples(pair.t_s, sig.MADE_GOOD_S)
-    actual = sustained(runs_touching(risk(pair, judge), steady, blend), persist)
-    as_steered = sustained(runs_touching(risk_as_steered(pair, judge), steady, blend), persist)
+    actual = sustained(runs_touching(risk(pair, judge), no_blend, blend), persist)
+    as_steered = sustained(runs_touching(risk_as_steered(pair, judge), no_blend, blend), persist)
     latest_action = np.maximum(pair.subject.steered.since, pair.other.steered.since)
     who_overtakes = overtaking(pair, judge)
     out: list[Episode] = []

@@ -63,6 +63,8 @@ def sustained(mask: np.ndarray, samples: int) -> np.ndarray:
 def runs_touching(mask: np.ndarray, keep: np.ndarray, longer_than: int) -> np.ndarray:
     """``mask`` with each of its runs (of consecutive True) kept whole if it holds a ``keep``
     sample anywhere or is more than ``longer_than`` samples long, dropped whole otherwise."""
+    if not mask.any():
+        return mask.copy()
     starts = mask & ~np.concatenate([[False], mask[:-1]])
     label = np.cumsum(starts) * mask  # 1, 2, ... per run, 0 outside
     lengths = np.bincount(label)
