@@ -156,9 +156,6 @@ class SafePassing(_Table, frozen=True):
     ship_lengths: NonNeg = 4.0
     default_length_m: Positive = 100.0
     horizon_s: Positive = 1200.0
-    #: A manoeuvre is eased only onto courses that still pass a ship in hand this far (above
-    #: the risk distance, so that the track's wander does not bring her back into risk).
-    ease_clear_m: Positive = 750.0
 
 
 class GiveWayRule(_Table, frozen=True):
@@ -166,16 +163,13 @@ class GiveWayRule(_Table, frozen=True):
     ``[colav.keep_out_of_the_way]``: how the own ship keeps out of the way under one rule. The
     alteration is at least ``min_alteration_deg`` (or the speed at most ``speed_fraction`` of
     the planned speed where the rule allows a speed action), at most ``max_alteration_deg``, and
-    once made is held for ``hold_s`` (rule 8(b): long enough to be seen), then eased at most
-    every ``review_s``, and only while the ship stays outside the risk distance; by no more than
-    ``hold_tolerance_deg`` otherwise, before she is past and clear."""
+    once made is eased by no more than ``hold_tolerance_deg`` before she is past and clear (the
+    ship overtaking: except onto a course on which she is no risk at all)."""
 
     min_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=90.0)] = 35.0
     max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=180.0)] = 120.0
     speed_fraction: Annotated[float, msgspec.Meta(gt=0.0, lt=1.0)] = 0.45
     hold_tolerance_deg: NonNeg = 2.0
-    hold_s: NonNeg = 60.0
-    review_s: NonNeg = 30.0
 
 
 class StandOn(_Table, frozen=True):
@@ -192,8 +186,6 @@ class StandOn(_Table, frozen=True):
     evident_s: NonNeg = 90.0
     give_way_time_s: NonNeg = 130.0
     max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=180.0)] = 150.0
-    hold_s: NonNeg = 60.0
-    review_s: NonNeg = 30.0
     act_dcpa_m: Positive = 400.0
     extremis_tcpa_s: Positive = 100.0
     extremis_dcpa_m: Positive = 200.0

@@ -4,9 +4,12 @@ helm): for each candidate, a cost, a veto, or both; and which rule it speaks for
 Vetoes bind in levels. Level 0 is every rule. When no candidate survives, the helm goes down a
 level: level 1 lets a stand-on ship leave her course to keep out of the way of another ship
 (conflicting duties: the duty to keep out of the way comes first, which is lawful, not a
-departure); then, as rule 2(b) allows when following the rules would not avoid immediate
-danger, level 2 drops the side rules (no turn to port, not crossing ahead), the size and
-holding of a manoeuvre, and allows stopping; level 3 keeps only the largest passing distance."""
+departure), or to take for one ship the action rule 17(a)(ii) allows; level 2 lets an action
+the rules only allow (17(a)(ii): "may") yield to the ones they require of the own ship (she
+holds on rather than act for a ship that will not give way in a way that breaks another rule);
+then, as rule 2(b) allows when following the rules would not avoid immediate danger, level 3
+drops the side rules (no turn to port, not crossing ahead), the size and holding of a
+manoeuvre, and allows stopping; level 4 keeps only the largest passing distance."""
 
 from __future__ import annotations
 
@@ -21,10 +24,11 @@ from autopilot.guidance import LosOutput
 from autopilot.helm.space import Prediction, Space
 from usv_wire.scenario import Colav
 
-ALL_RULES, CONFLICTING_DUTIES, DEPARTURE, LAST_RESORT = 0, 1, 2, 3
+ALL_RULES, CONFLICTING_DUTIES, MAY_YIELDS, DEPARTURE, LAST_RESORT = 0, 1, 2, 3, 4
 LEVEL_NAMES = {
     ALL_RULES: "",
     CONFLICTING_DUTIES: "conflicting duties, keeping out of the way first: ",
+    MAY_YIELDS: "conflicting duties, what the rules require before what they allow: ",
     DEPARTURE: "rule 2(b), no compliant course keeps the safe distance: ",
     LAST_RESORT: "rule 2(b), in extremis: the largest passing distance: ",
 }

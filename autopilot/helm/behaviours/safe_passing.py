@@ -1,9 +1,10 @@
 """Safe passing (rules 7, 8(d), 16). A ship in hand: no candidate may pass her closer than her
 safe distance (the larger of the configured distance and ``ship_lengths`` of her length) within
 the risk horizon, and room is preferred up to the distance at which risk begins, over the
-longer safe-passing horizon. For a ship the own ship stands on for, the veto binds only once
-the stand-on duty is relaxed (she is the give-way vessel's to clear while the own ship keeps her
-course, rule 17(a)(i)); for any other ship while the own ship stands on, only a passing inside
+longer safe-passing horizon. A ship the own ship stands on for is owed no distance by this
+unit, only the room (the distance is the stand-on unit's to say: she is the give-way vessel,
+to keep clear while the own ship keeps her course, and what she is owed when the own ship
+leaves it depends on why); for any other ship while the own ship stands on, only a passing inside
 her safe distance beyond doubt (even widened by the tracks' uncertainty) is vetoed (a conflict
 of duties is not made out of a doubtful risk). A ship not in hand: no candidate may
 bring her into risk of collision within the risk horizon (the way back to the path must not
@@ -52,10 +53,23 @@ class SafePassing(Quiet):
                 continue
             keeping = ctx.flagged(Flag.KEEPING_FOR, mmsi)
             room = np.clip((max(comfort, c.safe_m) - p.passing_m) / max(comfort, c.safe_m), 0, 1)
+            if keeping or ctx.flagged(Flag.ACTING_FOR, mmsi):  # the distance owed to a ship
+                # the own ship stands on for is the stand-on unit's to say; room is wanted all
+                # the same, once the course kept for her has yielded
+                out.append(
+                    Opinion(
+                        f"room {mmsi}",
+                        "8(d)",
+                        cost=ROOM_WEIGHT * room,
+                        applies_from=CONFLICTING_DUTIES if keeping else 0,
+                        why=f"room for {mmsi}",
+                    )
+                )
+                continue
             # while the own ship keeps her course for another ship, only a passing inside the
             # safe distance beyond doubt (even at the far end of the tracks' uncertainty) makes
             # a conflict of duties (as give_way.firm_risk)
-            doubtful = not keeping and ctx.standing_on
+            doubtful = ctx.standing_on
             inside = (p.widened_m if doubtful else p.risk_passing_m) < c.safe_m
             # nor before that duty presses (see give_way.YIELD_TCPA_S)
             waits = doubtful and c.now.tcpa_s >= YIELD_TCPA_S
@@ -66,7 +80,7 @@ class SafePassing(Quiet):
                     veto=inside,
                     cost=ROOM_WEIGHT * room,
                     relax=LAST_RESORT,
-                    applies_from=CONFLICTING_DUTIES if keeping or waits else 0,
+                    applies_from=CONFLICTING_DUTIES if waits else 0,
                     why=f"pass {mmsi} at least {c.safe_m:.0f} m off",
                 )
             )

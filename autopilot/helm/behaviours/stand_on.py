@@ -30,8 +30,11 @@ from autopilot.colregs.situations import Role, Situation
 from autopilot.geometry import velocity
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.opinion import (
+    ALL_RULES,
     CONFLICTING_DUTIES,
     DEPARTURE,
+    LAST_RESORT,
+    MAY_YIELDS,
     Choice,
     Flag,
     HelmContext,
@@ -46,6 +49,7 @@ KEEP_COURSE_RAD = math.radians(1.0)
 KEEP_SPEED_FRACTION = 0.05
 SIDE_TOLERANCE_RAD = math.radians(2.0)
 HOLD_TOLERANCE_RAD = math.radians(2.0)
+NO_WORSE_M = 1.0  # a candidate passing her this much closer than holding on is no worse
 #: An action that leaves the two ships sailing in company (their relative speed under
 #: ``COMPANY_FRACTION`` of the planned speed) costs up to this: it never brings her past, and
 #: the own ship, held to it until she is, is led away from her path alongside her (a turn onto
@@ -81,6 +85,10 @@ class Stand:
     held_rad: float = 0.0
     #: when the range first fell below ``act_range_m``: the give-way vessel's deadline by range
     due_s: float | None = None
+    #: when she first saw the own ship on the course and speed kept (the encounter's start, or
+    #: the end of a yield to another ship's duty): the give-way vessel's time to act runs from
+    #: here, as the judge reads it (a course changed for another ship is a new one to plan on)
+    since_s: float | None = None
     notes: list[str] = field(default_factory=list)
 
     @classmethod
@@ -146,7 +154,7 @@ class StandOn(Quiet):
             if mode is Mode.KEEPING:
                 out += self._keeping(ctx, e, st)
             else:
-                out.append(self._acting(ctx, e, st, mode))
+                out += self._acting(ctx, e, st, mode)
         return out
 
     def observe(self, ctx: HelmContext, choice: Choice) -> None:
@@ -165,6 +173,7 @@ class StandOn(Quiet):
                     # left for another ship's sake (or, below, in a departure): what she steers
                     # now is what this ship sees, and the course to keep from here
                     st.reference_rad, st.reference_speed_m_s = choice.course_rad, choice.speed_m_s
+                    st.since_s = ctx.t_s
                     continue
             if st.mode is not Mode.KEEPING:
                 alteration = float(st.alteration(choice.course_rad))
@@ -189,10 +198,13 @@ class StandOn(Quiet):
                 f"rule 17(b): {e.mmsi} passing {passing:.0f} m in {now.tcpa_s:.0f} s: "
                 "collision cannot be avoided by her action alone"
             )
-        waited = ctx.t_s - e.started_s >= t.give_way_time_s
+        since_s = e.started_s if st.since_s is None else st.since_s
+        waited = ctx.t_s - since_s >= t.give_way_time_s
         due_s = (
             st.due_s if st.due_s is not None else (ctx.t_s if c.range_m < t.act_range_m else None)
         )
+        if due_s is not None:
+            due_s = max(due_s, since_s)
         overdue = due_s is not None and ctx.t_s - due_s >= t.evident_s
         if waited and (now.tcpa_s < t.act_tcpa_s or overdue) and passing < t.act_dcpa_m:
             return Mode.ACTING_17A_II, (
@@ -202,9 +214,14 @@ class StandOn(Quiet):
         return Mode.KEEPING, ""
 
     def _keeping(self, ctx: HelmContext, e: Encounter, st: Stand) -> list[Opinion]:
-        """Keep course and speed (yields to another ship's give-way duty); and, for a ship on
-        the port side, never to port even then (17(c): whatever the own ship does for another
-        ship, she does not turn towards this one; it yields only under rule 2(b))."""
+        """Keep course and speed (yields to another ship's give-way duty); once it has yielded,
+        leave her no worse off than holding on would have (she keeps out of the own ship's way:
+        the safe distance of rule 8(d) is owed to the ship the action is for; asking it of her
+        too, a USV that had to turn to starboard for a head-on ship found every such turn
+        closing an overtaker coming up her starboard side from 271 m to less than 500, and
+        turned to port under rule 2(b) twelve minutes before the head-on ship's CPA); and, for
+        a ship on the port side, never to port even then (17(c): whatever the own ship does for
+        another ship, she does not turn towards this one; it yields only under rule 2(b))."""
         s = ctx.space
         alteration = st.alteration(s.course_rad)
         off_course = np.abs(alteration) > KEEP_COURSE_RAD
@@ -220,6 +237,9 @@ class StandOn(Quiet):
                 why=f"rule 17(a)(i) ({e.mmsi}, {e.situation.label}): keep course and speed",
             )
         ]
+        worse = self._not_worse(ctx, e, st, CONFLICTING_DUTIES)
+        if worse is not None:
+            out.append(worse)
         if e.situation is Situation.CROSSING_STAND_ON:
             out.append(
                 Opinion(
@@ -233,27 +253,79 @@ class StandOn(Quiet):
             )
         return out
 
-    def _acting(self, ctx: HelmContext, e: Encounter, st: Stand, mode: Mode) -> Opinion:
+    @staticmethod
+    def _not_worse(ctx: HelmContext, e: Encounter, st: Stand, applies_from: int) -> Opinion | None:
+        """No candidate brings her closer than holding on would (nor inside her safe distance
+        where holding on would not): what the stand-on vessel owes the ship keeping out of her
+        way whatever she does (and what the judge's "not making it worse" asks)."""
+        kept = ctx.space.index_of(st.reference_rad, st.reference_speed_m_s)
+        if kept is None:
+            return None
+        passing = ctx.predictions[e.mmsi].risk_passing_m
+        owed = min(ctx.contacts[e.mmsi].safe_m, float(passing[kept]))
+        return Opinion(
+            f"not worse {e.mmsi}",
+            "17(a)(ii)",
+            veto=passing < owed - NO_WORSE_M,
+            relax=LAST_RESORT,
+            applies_from=applies_from,
+            why=f"leave {e.mmsi} no worse off than holding on ({owed:.0f} m)",
+        )
+
+    def _acting(self, ctx: HelmContext, e: Encounter, st: Stand, mode: Mode) -> list[Opinion]:
         t, s = self.table, ctx.space
         alteration = st.alteration(s.course_rad)
         size = np.abs(alteration) if st.side == 0.0 else st.side * alteration
         slow = s.speed_m_s <= 0.45 * ctx.planned_speed_m_s + 1e-6
-        veto = ~((size >= math.radians(t.min_alteration_deg) - 1e-6) | slow)
-        veto |= np.abs(alteration) > math.radians(t.max_alteration_deg)  # no round turns
+        short = ~((size >= math.radians(t.min_alteration_deg) - 1e-6) | slow)
+        bounds = np.abs(alteration) > math.radians(t.max_alteration_deg)  # no round turns
         if e.situation is Situation.CROSSING_STAND_ON:  # 17(c)
-            veto |= alteration < -SIDE_TOLERANCE_RAD
-        passing = ctx.predictions[e.mmsi].passing_m
+            bounds |= alteration < -SIDE_TOLERANCE_RAD
         if st.side != 0.0:  # held until past and clear, never back across
-            veto |= st.side * alteration < st.held_rad - HOLD_TOLERANCE_RAD
-            veto |= st.side * alteration < -SIDE_TOLERANCE_RAD
+            bounds |= st.side * alteration < st.held_rad - HOLD_TOLERANCE_RAD
+            bounds |= st.side * alteration < -SIDE_TOLERANCE_RAD
         c = ctx.contacts[e.mmsi]
-        room = np.clip(1.0 - passing / (2.0 * c.safe_m), 0.0, 1.0)
-        return Opinion(
-            f"rule 17 {e.mmsi}",
-            mode.value,
-            veto=veto,
-            cost=2.0 * room + COMPANY_WEIGHT * in_company(s.velocity, c.velocity, ctx),
-            relax=DEPARTURE,
-            why=f"rule 17 ({e.mmsi}, {e.situation.label}): act, "
-            + ("never to port (17(c))" if e.situation is Situation.CROSSING_STAND_ON else "held"),
-        )
+        room = np.clip(1.0 - ctx.predictions[e.mmsi].passing_m / (2.0 * c.safe_m), 0.0, 1.0)
+        # an action she only may take (17(a)(ii)), not yet begun, yields to a duty the own ship
+        # must keep to another ship, or to leaving this one no worse off (held on, an overtaker
+        # that would not give way passed 378 m off; every action that rule 14 left for a
+        # head-on ship passed her closer): then she holds on, until 17(b) makes her act; what
+        # an action may not be (to port for her, a round turn, taken back) binds all the same
+        optional = mode is Mode.ACTING_17A_II and st.side == 0.0
+        out = [
+            Opinion(
+                f"rule 17 {e.mmsi}",
+                mode.value,
+                veto=bounds,
+                cost=2.0 * room + COMPANY_WEIGHT * in_company(s.velocity, c.velocity, ctx),
+                relax=DEPARTURE,
+                why=f"rule 17 ({e.mmsi}, {e.situation.label}): act, "
+                + (
+                    "never to port (17(c))"
+                    if e.situation is Situation.CROSSING_STAND_ON
+                    else "held"
+                ),
+            ),
+            Opinion(
+                f"rule 17 act {e.mmsi}",
+                mode.value,
+                veto=short,
+                relax=MAY_YIELDS if optional else DEPARTURE,
+                why=f"rule 17 ({e.mmsi}): a substantial action",
+            ),
+            # her safe distance (rule 8(d)); under 17(a)(ii) it yields in the same way (a port
+            # turn for an overtaker that would not give way, made under rule 2(b) across the
+            # starboard turn held for a head-on ship nine minutes off, was no "best aid"), under
+            # 17(b) it does not
+            Opinion(
+                f"safe passing {e.mmsi}",
+                "8(d)",
+                veto=ctx.predictions[e.mmsi].risk_passing_m < c.safe_m,
+                relax=CONFLICTING_DUTIES if mode is Mode.ACTING_17A_II else LAST_RESORT,
+                why=f"pass {e.mmsi} at least {c.safe_m:.0f} m off",
+            ),
+        ]
+        worse = self._not_worse(ctx, e, st, ALL_RULES)
+        if worse is not None:
+            out.append(worse)
+        return out

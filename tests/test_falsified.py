@@ -1,0 +1,78 @@
+"""The falsifier's cases, each a regression test: a scenario that ``usv-sitl falsify --mode
+colregs --budget 500 --workers 2 --seed 1`` found the helm failing, kept as it was drawn in
+``tests/data/falsified/`` (its comment says what each ship does), run through the whole chain
+in one process (world, transponders, decoder, tracks, helm) and graded by the independent judge.
+
+What each one showed (2026-12-24, standard 9), and what fixed it:
+
+* ``0039``: being overtaken close aboard on the starboard side (passing 262 m) with a head-on
+  ship 7 km off and a ship at anchor ahead, the USV found no starboard turn for the head-on ship
+  that kept the overtaker 500 m off, and turned to port under rule 2(b) 13 min before that
+  ship's CPA. A ship the own ship stands on for is owed, when the stand-on course yields to
+  another duty, only to be left no worse off than holding on would have (the judge's reading).
+  It still does not arrive (``test_a_falsified_case_arrives``, an expected failure): the
+  starboard alteration (115 deg: costed below slowing down to 1.6 m/s at 45 deg, and clear of
+  the side the anchored ship was being passed on) is held until the head-on ship is past and
+  clear, and she turns onto a course alongside, 4 km off, and never is. Easing every give-way
+  alteration onto a course that passes her 750 m off, or ending the encounter once she would
+  pass that far both ways, were tried: the seed-4242 sample went from 17 runs with a violation
+  to 27 (34 rule 8(b) "taken back and made again": the ease rides the clear boundary as the
+  tracks move), and the paper's scenario failed 8(b).
+* ``0078``: the same overtaker, who then would not give way: the stand-on USV, acting under
+  17(a)(ii), wanted her 500 m off and turned to port under rule 2(b) across the starboard
+  alteration she held for a head-on ship. An action she only may take yields to a duty she must.
+* ``0124``: with two head-on ships and the same overtaker, the same port turn under rule 2(b);
+  and, once the USV had turned for the head-on ships, her stand-on clock for the overtaker ran
+  as if nothing had changed, so that she acted for her 2 s later (the give-way vessel's time to
+  act runs from the course she was shown last, as the judge reads it).
+* ``sample-4242-0083`` (from the sample, not the falsifier): stand-on for three ships, two
+  crossing from port and an overtaker, the first of which would not give way; acting for her
+  under 17(a)(ii) was vetoed by the course kept for the other two, and the USV turned 80 deg to
+  port under rule 2(b) (17(c) failed for both ships on her port side). Her action may yield to
+  the others' duties, but not what an action may never be (to port for her, a round turn).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from usv_sitl import batch, scoring
+from usv_sitl.record import read
+from usv_wire.geodesy import LocalFrame
+from usv_wire.scenario import load
+
+CASES = sorted((Path(__file__).parent / "data" / "falsified").glob("*.toml"))
+
+
+#: The cases that do not arrive yet (see above): each an expected failure, strict, so that the
+#: change that makes one arrive has to say so here.
+NOT_ARRIVING = {"falsify-colregs-1-0039"}
+
+
+def judged(path: Path, out: Path) -> dict:
+    scenario = load(path)
+    batch.run(scenario, out, "colregs")
+    frame = LocalFrame(scenario.datum.lat_deg, scenario.datum.lon_deg)
+    return scoring.score(scenario, read(out, frame, scenario.start_unix_s))
+
+
+@pytest.fixture(scope="module", params=CASES, ids=[p.stem for p in CASES])
+def case(request, tmp_path_factory) -> tuple[str, dict]:
+    path = request.param
+    return path.stem, judged(path, tmp_path_factory.mktemp(path.stem))
+
+
+def test_a_falsified_case_stays_lawful(case):
+    _, summary = case
+    assert summary["collisions"] == 0 and summary["near_misses"] == 0
+    assert summary["violations"] == 0, [e["verdict"] for e in summary["encounters"]]
+    assert summary["departures"] == 0
+
+
+def test_a_falsified_case_arrives(case, request):
+    name, summary = case
+    if name in NOT_ARRIVING:
+        request.applymarker(pytest.mark.xfail(strict=True, reason="issue 17: held until past"))
+    assert summary["path"]["arrival_t_s"] is not None, summary["path"]
