@@ -179,7 +179,10 @@ class StandOn(_Table, frozen=True):
     which she must have begun, rule 16's "early": a ship overtaking slowly is at close quarters
     long before her TCPA falls to ``act_tcpa_s``), and not before she has had
     ``give_way_time_s`` since the risk arose to act and to be seen acting; act at once (17(b))
-    inside ``extremis_dcpa_m`` within ``extremis_tcpa_s``."""
+    inside ``extremis_dcpa_m`` within ``extremis_tcpa_s``. A course kept that is left for
+    another duty (a ship to give way to, one at anchor in the way) is left by at least
+    ``yield_min_alteration_deg``, or for a speed reduction to ``yield_speed_fraction`` of the
+    planned speed (rule 8(b): readily apparent to the ship stood on for, who must read it)."""
 
     act_tcpa_s: Positive = 150.0
     act_range_m: Positive = 1000.0
@@ -190,6 +193,8 @@ class StandOn(_Table, frozen=True):
     extremis_tcpa_s: Positive = 100.0
     extremis_dcpa_m: Positive = 200.0
     min_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=180.0)] = 60.0
+    yield_min_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=90.0)] = 35.0
+    yield_speed_fraction: Annotated[float, msgspec.Meta(gt=0.0, lt=1.0)] = 0.45
 
 
 class Encounters(_Table, frozen=True):

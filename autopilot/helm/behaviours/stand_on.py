@@ -89,6 +89,9 @@ class Stand:
     #: the end of a yield to another ship's duty): the give-way vessel's time to act runs from
     #: here, as the judge reads it (a course changed for another ship is a new one to plan on)
     since_s: float | None = None
+    #: while the course kept is left for another ship's duty: the course and speed kept before
+    #: (what the size of that yield is measured from)
+    left: tuple[float, float] | None = None
     notes: list[str] = field(default_factory=list)
 
     @classmethod
@@ -172,9 +175,13 @@ class StandOn(Quiet):
                 elif choice.level >= CONFLICTING_DUTIES:
                     # left for another ship's sake (or, below, in a departure): what she steers
                     # now is what this ship sees, and the course to keep from here
+                    if st.left is None:
+                        st.left = (st.reference_rad, st.reference_speed_m_s)
                     st.reference_rad, st.reference_speed_m_s = choice.course_rad, choice.speed_m_s
                     st.since_s = ctx.t_s
                     continue
+                else:
+                    st.left = None
             if st.mode is not Mode.KEEPING:
                 alteration = float(st.alteration(choice.course_rad))
                 minimum = math.radians(self.table.min_alteration_deg)
@@ -237,6 +244,7 @@ class StandOn(Quiet):
                 why=f"rule 17(a)(i) ({e.mmsi}, {e.situation.label}): keep course and speed",
             )
         ]
+        out.append(self._yield_apparent(ctx, e, st))
         worse = self._not_worse(ctx, e, st, CONFLICTING_DUTIES)
         if worse is not None:
             out.append(worse)
@@ -252,6 +260,31 @@ class StandOn(Quiet):
                 )
             )
         return out
+
+    def _yield_apparent(self, ctx: HelmContext, e: Encounter, st: Stand) -> Opinion:
+        """Once the course kept for her yields to another duty, it yields by a substantial
+        alteration or speed reduction from the course kept before, or not at all: a small one
+        is no action she can read (rule 8(b)), and the judge does not count it as one (a
+        17-degree turn for a ship at anchor 3 km ahead, made while being overtaken, failed
+        17(a)(i): a change of course the overtaker was not shown the reason for)."""
+        s, t = ctx.space, self.table
+        course, speed = (
+            st.left if st.left is not None else (st.reference_rad, st.reference_speed_m_s)
+        )
+        alteration = np.abs(wrap_pi_array(s.course_rad - course))
+        kept = (alteration <= KEEP_COURSE_RAD) & (
+            np.abs(s.speed_m_s - speed) <= KEEP_SPEED_FRACTION * max(speed, 0.5)
+        )
+        substantial = alteration >= math.radians(t.yield_min_alteration_deg) - 1e-6
+        substantial |= s.speed_m_s <= t.yield_speed_fraction * ctx.planned_speed_m_s + 1e-6
+        return Opinion(
+            f"rule 17 yield {e.mmsi}",
+            "8(b)",
+            veto=~(kept | substantial),
+            relax=DEPARTURE,
+            applies_from=CONFLICTING_DUTIES,
+            why=f"rule 8(b) ({e.mmsi}): the course kept for her left substantially, or kept",
+        )
 
     @staticmethod
     def _not_worse(ctx: HelmContext, e: Encounter, st: Stand, applies_from: int) -> Opinion | None:
