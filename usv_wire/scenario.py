@@ -164,12 +164,14 @@ class GiveWayRule(_Table, frozen=True):
     alteration is at least ``min_alteration_deg`` (or the speed at most ``speed_fraction`` of
     the planned speed where the rule allows a speed action), at most ``max_alteration_deg``, and
     once made is eased by no more than ``hold_tolerance_deg`` before she is past and clear (the
-    ship overtaking: except onto a course on which she is no risk at all)."""
+    ship overtaking: except onto a course on which she is no risk at all, once the action has
+    been held ``hold_s``: rule 8(b), long enough to be seen)."""
 
     min_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=90.0)] = 35.0
     max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=180.0)] = 120.0
     speed_fraction: Annotated[float, msgspec.Meta(gt=0.0, lt=1.0)] = 0.45
     hold_tolerance_deg: NonNeg = 2.0
+    hold_s: NonNeg = 60.0
 
 
 class StandOn(_Table, frozen=True):

@@ -88,9 +88,11 @@ class GiveWay(Quiet):
     crossing_ahead_safes: float | None = None
     #: The held alteration may be eased to a course on which she is no risk at all (beyond the
     #: risk distance: no further action will be needed, so nothing is taken back and made
-    #: again). For the ship overtaking: held at its largest, an alteration that makes less
-    #: way along her course than she does never brings her past (80 deg off for a ship at 2
-    #: m/s, the USV fell back, 4.3 km off her path for the rest of the run).
+    #: again), once it has been held ``hold_s`` (rule 8(b): seen; eased 0.3 s after it was
+    #: chosen, a 35 deg alteration was never made, and the judge saw 11 deg). For the ship
+    #: overtaking: held at its largest, an alteration that makes less way along her course
+    #: than she does never brings her past (80 deg off for a ship at 2 m/s, the USV fell back,
+    #: 4.3 km off her path for the rest of the run).
     eases_when_clear: bool = False
 
     def __init__(self, table: GiveWayRule) -> None:
@@ -192,8 +194,9 @@ class GiveWay(Quiet):
             veto |= side * alteration < -SIDE_TOLERANCE_RAD
         if m.side != 0.0:  # held: never taken back before she is past and clear
             eased = m.side * alteration < m.held_rad - math.radians(t.hold_tolerance_deg)
-            if self.eases_when_clear:  # clear for good: the CPA inside the horizon, and wide
-                p, r = ctx.predictions[e.mmsi], ctx.colav.risk
+            seen = m.made_s is not None and ctx.t_s - m.made_s >= t.hold_s
+            if self.eases_when_clear and seen:  # clear for good: the CPA inside the horizon,
+                p, r = ctx.predictions[e.mmsi], ctx.colav.risk  # and wide
                 eased &= (p.risk_passing_m < r.dcpa_m) | (p.tcpa_s > r.tcpa_s)
             veto |= eased
         if m.slowed:
