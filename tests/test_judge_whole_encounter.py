@@ -124,6 +124,37 @@ def test_an_alteration_taken_back_and_made_again_is_not_readily_apparent(tmp_pat
     assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
 
 
+def test_an_alteration_made_again_after_she_turned_towards_the_own_ship_answers_her(tmp_path):
+    """The same own ship as above (40 deg at t = 20 s, back to 5 at 80 s, 45 at 140 s, back to
+    10 at 200 s), but the crossing ship turns 30 deg to port (to 240) at t = 100 s, between the
+    taking back and the making again: the 45 deg answers her turn, a new action, and rule 8(b)
+    is not failed for it (the easing before it is 8(d)'s to judge)."""
+    course = steps(0.0, (20, 40.0), (80, 5.0), (140, 45.0), (200, 10.0))
+    crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
+    e = the_one(verdict_of(tmp_path, [own(course), crosser], seconds=1500))
+    assert e.situation == "crossing-give-way", e.verdict()
+    assert ("8(b)", "not taken back and made again") not in failed(e), e.verdict()
+
+
+def test_a_port_turn_for_a_ship_since_stopped_and_the_way_back_take_nothing_back():
+    """A sampled run (sample-4242-0067, the USV and the ship she overtook kept in tests/data):
+    the USV overtakes a ship on 019 at 2.6 m/s with 40 deg to starboard, eases it once the ship
+    would pass 1.3 km off (t = 454 s); the ship stops (t = 685 s, her action read from 701 s);
+    the USV turns to 320 for her, now an obstacle, at 728 s and goes back to her path at 1156 s.
+    Read over the whole episode against the first action's side, that was 33 deg taken back and
+    made again (standard 9); after her action the port turn is a new action, to port, and the
+    way back eases it."""
+    from usv_sitl import record
+    from usv_sitl.judge.assess import assess
+    from usv_wire.scenario import load
+
+    folder = Path(__file__).parent / "data" / "judge" / "made-again-after-she-stopped"
+    verdict = assess(load(folder / "scenario.toml"), record.read(folder))
+    (e,) = [x for x in verdict.own if x.other_mmsi == 230000003]
+    assert e.situation == "overtaking", e.verdict()
+    assert ("8(b)", "not taken back and made again") not in failed(e), e.verdict()
+
+
 def test_a_second_action_the_other_way_for_a_ship_since_stopped_takes_nothing_back(tmp_path):
     """A crossing from starboard: a ship 5.1 km off on the starboard bow, on 270 at 5 m/s (both
     at (3600, 0) at t = 720 s). The USV swings 40 deg to starboard at t = 15 s (10 deg a

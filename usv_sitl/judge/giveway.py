@@ -5,6 +5,8 @@ and so (as rule 15 is taught) do not turn to port for a ship forward of the beam
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from usv_sitl.judge.context import Context
@@ -168,18 +170,48 @@ def reversal(size: np.ndarray) -> tuple[float, int]:
     return float(depth[j]), j
 
 
+def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
+    """Where, within ``start:stop`` (counted from ``start``), the other ship began an action of
+    her own: a new course or speed steered (``judge.steered``)."""
+    since = ctx.pair.other.steered.since[start:stop]
+    before = np.concatenate(([-2], since[:-1]))
+    return [int(i) for i in np.flatnonzero((since >= 0) & (since != before)) if i > 0]
+
+
+def split_reversal(size: np.ndarray, cuts: list[int], signed: bool = False) -> tuple[float, int]:
+    """:func:`reversal` within each stretch between ``cuts``: what is taken back before the
+    other ship's own action and made again after it answers her, a new action (judged by its
+    own checks, as the easing before it is by 8(d)), not the first one taken back. ``signed``
+    (an alteration, to the first action's side): after her action, the new action's side is
+    the one it was made to (a port turn for a ship that stopped, then the way back to the path,
+    is that action eased, not the first one made again)."""
+    edges = [0, *cuts, len(size)]
+    best = (0.0, 0)
+    for a, b in itertools.pairwise(edges):
+        part = size[a:b]
+        if signed and a > 0 and part.size:
+            part = part * (1.0 if part[int(np.argmax(np.abs(part)))] >= 0.0 else -1.0)
+        depth, j = reversal(part)
+        if depth > best[0]:
+            best = (depth, a + j)
+    return best
+
+
 def not_taken_back(ctx: Context) -> Check | None:
     """Rule 8(b): an alteration taken back and made again before the other is past and clear
     (by more than ``hold_tolerance_deg`` of course or ``SPEED_RETURN_FRACTION`` of the speed)
-    is no alteration the other ship can read: not readily apparent."""
+    is no alteration the other ship can read: not readily apparent. Unless she began an action
+    of her own in between: a give-way USV that eased, passing a ship 1 km off, and altered
+    again when that ship turned the wrong way towards her, answered a new situation."""
     j, m, e = ctx.judge, ctx.manoeuvre, ctx.episode
     if m.start is None:
         return None
     stop = e.end + 1
     side = m.main_side(j.substantial_course_deg)
-    course_depth, ci = reversal(side * m.alteration_deg[m.start : stop])
+    cuts = her_actions(ctx, m.start, stop)
+    course_depth, ci = split_reversal(side * m.alteration_deg[m.start : stop], cuts, signed=True)
     cut = (1.0 - m.held_speed_m_s[m.start : stop] / max(m.speed_ref_m_s, 0.1)) * 100.0
-    speed_depth, si = reversal(cut)
+    speed_depth, si = split_reversal(cut, cuts)
     speed_tolerance = SPEED_RETURN_FRACTION * 100.0
     course_margin = j.hold_tolerance_deg - course_depth
     speed_margin = speed_tolerance - speed_depth

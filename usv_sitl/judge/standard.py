@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, stee
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "9 (2026-12-24)"
+VERSION = "10 (2026-12-24)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -82,7 +82,8 @@ SOURCES: dict[str, str] = {
     "hold_tolerance_deg": (
         "an alteration eased by more than 10 deg before the other is past and clear must still "
         "pass her at the safe distance (rule 8(d)); taken back by more than this and made "
-        "again, it is not readily apparent (rule 8(b))"
+        "again, it is not readily apparent (rule 8(b)), unless she began an action of her own "
+        "in between (then what follows answers her: a new action, judged as one)"
     ),
     "keep_course_deg": "the stand-on vessel (rule 17(a)(i)) keeps her course within 5 deg ...",
     "keep_speed_fraction": "... and her speed within 10 %",
