@@ -225,6 +225,10 @@ def test_the_same_port_turn_with_a_lawful_other_ship_is_a_violation(tmp_path):
     e, verdict = judged(tmp_path, ships)
     assert not e.departures
     assert ("14", "no alteration to port") in failed(e)
+    # her lawful turn away asks nothing new of the USV: starboard, port and starboard again is
+    # 60 deg taken back and made again all the same (standard 10 first excused it: the
+    # examiner's reading, 2026-12-24)
+    assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 60.0)
     (theirs,) = [x for x in verdict.others if x.subject_mmsi == TARGET]
     assert not [c for c in theirs.violations if c.kind == "act"], theirs.verdict()
 

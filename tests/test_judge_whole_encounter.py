@@ -125,15 +125,45 @@ def test_an_alteration_taken_back_and_made_again_is_not_readily_apparent(tmp_pat
 
 
 def test_an_alteration_made_again_after_she_turned_towards_the_own_ship_answers_her(tmp_path):
-    """The same own ship as above (40 deg at t = 20 s, back to 5 at 80 s, 45 at 140 s, back to
-    10 at 200 s), but the crossing ship turns 30 deg to port (to 240) at t = 100 s, between the
-    taking back and the making again: the 45 deg answers her turn, a new action, and rule 8(b)
-    is not failed for it (the easing before it is 8(d)'s to judge)."""
-    course = steps(0.0, (20, 40.0), (80, 5.0), (140, 45.0), (200, 10.0))
+    """The crossing above: 40 deg at t = 20 s, back to 5 at 80 s; the crossing ship turns 30
+    deg to port (to 240) at t = 100 s, towards the USV (on the eased 005 her passing falls
+    from about 530 m to about 130 m); the USV alters to 45 at t = 200 s (a minute after a plot
+    shows the turn) and eases to 10 at 260 s. The 45 deg answers her turn, a new action, and
+    rule 8(b) is not failed for it (the easing before it is 8(d)'s to judge). Made again at
+    t = 140 s, 15 s after her turn could be read, it is no answer but the first alteration made
+    again (rule 8(b), 25 beyond the 10 allowed)."""
     crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
-    e = the_one(verdict_of(tmp_path, [own(course), crosser], seconds=1500))
+    answer = steps(0.0, (20, 40.0), (80, 5.0), (200, 45.0), (260, 10.0))
+    e = the_one(verdict_of(tmp_path / "a", [own(answer), crosser], seconds=1500))
     assert e.situation == "crossing-give-way", e.verdict()
     assert ("8(b)", "not taken back and made again") not in failed(e), e.verdict()
+    crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
+    quick = steps(0.0, (20, 40.0), (80, 5.0), (140, 45.0), (200, 10.0))
+    e = the_one(verdict_of(tmp_path / "b", [own(quick), crosser], seconds=1500))
+    assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
+
+
+@pytest.mark.parametrize(
+    ("her_course", "her_speed"),
+    [
+        (steps(270.0, (100, 276.0)), steps(5.0)),  # a 6 deg yaw away
+        (steps(270.0), steps(5.0, (100, 5.6))),  # 12 % faster: the passing opens
+        (steps(270.0, (100, 300.0)), steps(5.0)),  # a lawful turn away, 30 deg
+    ],
+    ids=["yaw-away", "faster", "turn-away"],
+)
+def test_an_action_of_hers_that_asks_nothing_new_excuses_no_vacillation(
+    tmp_path, her_course, her_speed
+):
+    """The examiner's cases (2026-12-24): the vacillation above (40, 5, 45, 10 deg at 20, 80,
+    140, 200 s) with the crossing ship making, at t = 100 s, an action that only opens the
+    passing on the USV's eased course (a 6 deg yaw away, 12 % more speed, a 30 deg turn away):
+    nothing new to answer, and 8(b) fails as it does with her holding on (35 taken back, 25
+    beyond the 10 allowed)."""
+    course = steps(0.0, (20, 40.0), (80, 5.0), (140, 45.0), (200, 10.0))
+    crosser = Ship(TARGET, (6000.0, 6000.0), her_course, her_speed)
+    e = the_one(verdict_of(tmp_path, [own(course), crosser], seconds=1500))
+    assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
 
 
 def test_a_port_turn_for_a_ship_since_stopped_and_the_way_back_take_nothing_back():

@@ -170,27 +170,69 @@ def reversal(size: np.ndarray) -> tuple[float, int]:
     return float(depth[j]), j
 
 
+#: Her new motion is read this long after her action begins (a plot needs it to show it) ...
+HER_NEW_MOTION_S = 30.0
+#: ... and asks something new of the own ship when, on the own ship's motion then, it closes
+#: the passing by more than this (or takes it to her other side, or she stops)
+CLOSES_M = 50.0
+
+
 def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
-    """Where, within ``start:stop`` (counted from ``start``), the other ship began an action of
-    her own: a new course or speed steered (``judge.steered``)."""
-    since = ctx.pair.other.steered.since[start:stop]
-    before = np.concatenate(([-2], since[:-1]))
-    return [int(i) for i in np.flatnonzero((since >= 0) & (since != before)) if i > 0]
+    """Where, within ``start:stop`` (counted from ``start``), an action of the other ship's
+    own asked something new of the own ship: her new motion (``HER_NEW_MOTION_S`` on), against
+    the one she steered before (``judge.steered``), on the motion the own ship made then,
+    closes the passing by more than ``CLOSES_M``, or takes it to the other side of her, or she
+    has stopped (under ``slow_kn``). Counted from ``reaction_s`` after it: an answer takes a
+    plot and a decision. A yaw of 6 deg away, a speed-up that opens the passing, a lawful turn
+    away that the own ship's own weaving may have prompted, ask nothing (the examiner's
+    cases, 2026-12-24: each had hidden a textbook 8(b) fault)."""
+    pair, judge = ctx.pair, ctx.judge
+    her, own = pair.other, pair.subject
+    since = her.steered.since
+    n = len(pair)
+    later, lag = samples(pair.t_s, HER_NEW_MOTION_S), samples(pair.t_s, judge.reaction_s)
+    own_vn, own_ve = own.velocity
+    her_vn, her_ve = her.velocity
+    out = []
+    for i in range(max(start, 1), stop):
+        if since[i] < 0 or since[i] == since[i - 1]:
+            continue
+        k = min(i + later, n - 1)
+        rn = np.array([her.north_m[i] - own.north_m[i]])
+        re = np.array([her.east_m[i] - own.east_m[i]])
+        before = (her.steered.vn_m_s[i] - own_vn[i], her.steered.ve_m_s[i] - own_ve[i])
+        after = (her_vn[k] - own_vn[i], her_ve[k] - own_ve[i])
+        _, was = closest_approach(rn, re, np.array([before[0]]), np.array([before[1]]))
+        _, now = closest_approach(rn, re, np.array([after[0]]), np.array([after[1]]))
+        side_was = np.sign(rn[0] * before[1] - re[0] * before[0])
+        side_now = np.sign(rn[0] * after[1] - re[0] * after[0])
+        stopped = float(np.hypot(her_vn[k], her_ve[k])) < judge.slow_kn * KN
+        if now[0] < was[0] - CLOSES_M or side_now != side_was or stopped:
+            cut = i + lag - start
+            if 0 < cut < stop - start:
+                out.append(cut)
+    return sorted(set(out))
 
 
-def split_reversal(size: np.ndarray, cuts: list[int], signed: bool = False) -> tuple[float, int]:
+def split_reversal(
+    size: np.ndarray, cuts: list[int], substantial_deg: float | None = None
+) -> tuple[float, int]:
     """:func:`reversal` within each stretch between ``cuts``: what is taken back before the
     other ship's own action and made again after it answers her, a new action (judged by its
-    own checks, as the easing before it is by 8(d)), not the first one taken back. ``signed``
-    (an alteration, to the first action's side): after her action, the new action's side is
-    the one it was made to (a port turn for a ship that stopped, then the way back to the path,
-    is that action eased, not the first one made again)."""
+    own checks, as the easing before it is by 8(d)), not the first one taken back.
+    ``substantial_deg`` (an alteration, to the first action's side): after her action, the
+    side is the one on which the alteration first reaches that size within the stretch,
+    counting what is held at its start (a port turn for a ship that stopped, from an eased
+    course, then the way back to the path, is that action eased; starboard 40, port 50 and
+    starboard again is the first action taken back and made again)."""
     edges = [0, *cuts, len(size)]
     best = (0.0, 0)
     for a, b in itertools.pairwise(edges):
         part = size[a:b]
-        if signed and a > 0 and part.size:
-            part = part * (1.0 if part[int(np.argmax(np.abs(part)))] >= 0.0 else -1.0)
+        if substantial_deg is not None and a > 0 and part.size:
+            reached = np.flatnonzero(np.abs(part) >= substantial_deg)
+            if reached.size and part[int(reached[0])] < 0.0:
+                part = -part
         depth, j = reversal(part)
         if depth > best[0]:
             best = (depth, a + j)
@@ -200,16 +242,18 @@ def split_reversal(size: np.ndarray, cuts: list[int], signed: bool = False) -> t
 def not_taken_back(ctx: Context) -> Check | None:
     """Rule 8(b): an alteration taken back and made again before the other is past and clear
     (by more than ``hold_tolerance_deg`` of course or ``SPEED_RETURN_FRACTION`` of the speed)
-    is no alteration the other ship can read: not readily apparent. Unless she began an action
-    of her own in between: a give-way USV that eased, passing a ship 1 km off, and altered
-    again when that ship turned the wrong way towards her, answered a new situation."""
+    is no alteration the other ship can read: not readily apparent. Unless an action of her own
+    in between asked something new of the own ship (:func:`her_actions`): a give-way USV that
+    eased, passing a ship 1 km off, and altered again when that ship turned the wrong way
+    towards her, or stopped, answered a new situation."""
     j, m, e = ctx.judge, ctx.manoeuvre, ctx.episode
     if m.start is None:
         return None
     stop = e.end + 1
     side = m.main_side(j.substantial_course_deg)
     cuts = her_actions(ctx, m.start, stop)
-    course_depth, ci = split_reversal(side * m.alteration_deg[m.start : stop], cuts, signed=True)
+    size = side * m.alteration_deg[m.start : stop]
+    course_depth, ci = split_reversal(size, cuts, j.substantial_course_deg)
     cut = (1.0 - m.held_speed_m_s[m.start : stop] / max(m.speed_ref_m_s, 0.1)) * 100.0
     speed_depth, si = split_reversal(cut, cuts)
     speed_tolerance = SPEED_RETURN_FRACTION * 100.0
