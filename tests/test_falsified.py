@@ -30,6 +30,12 @@ What each one showed (2026-12-24, standard 9), and what fixed it:
   under 17(a)(ii) was vetoed by the course kept for the other two, and the USV turned 80 deg to
   port under rule 2(b) (17(c) failed for both ships on her port side). Her action may yield to
   the others' duties, but not what an action may never be (to port for her, a round turn).
+* ``grid_multi2_overtaking_headon`` (of ``scenarios/``, the table's one failing run): a ship
+  4.9 km ahead at 2 m/s is in hand 25 min before her CPA, and the USV overtook her to port at
+  t = 60 s, before a head-on ship 15.6 km off was in sight; it met that ship on the port side
+  and weaved between the two under rule 2(b) for 20 min, and did not arrive. The overtaking
+  (and the distance wanted from the ship overtaken) waits while her CPA is 12 min or more off:
+  the side is chosen with the head-on ship in hand (40 deg to starboard for both).
 """
 
 from __future__ import annotations
@@ -43,7 +49,10 @@ from usv_sitl.record import read
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import load
 
-CASES = sorted((Path(__file__).parent / "data" / "falsified").glob("*.toml"))
+CASES = [
+    *sorted((Path(__file__).parent / "data" / "falsified").glob("*.toml")),
+    Path(__file__).parent.parent / "scenarios" / "grid" / "grid_multi2_overtaking_headon.toml",
+]
 
 
 #: The cases that do not arrive yet (see above): each an expected failure, strict, so that the

@@ -94,6 +94,9 @@ class GiveWay(Quiet):
     #: than she does never brings her past (80 deg off for a ship at 2 m/s, the USV fell back,
     #: 4.3 km off her path for the rest of the run).
     eases_when_clear: bool = False
+    #: The duty waits (binds only once some course yields) while her CPA is ``YIELD_TCPA_S`` or
+    #: more away
+    waits_while_far: bool = False
 
     def __init__(self, table: GiveWayRule) -> None:
         self.table = table
@@ -227,8 +230,14 @@ class GiveWay(Quiet):
             veto |= crossing
         # standing on for another ship, a duty that does not press yet waits (binds only once
         # the stand-on course yields, as for a conflict of duties)
+        # and so does the ship overtaking, while the CPA is that far off: at a few knots of
+        # closing a slow ship is in hand 25 minutes before it, and a side chosen then is
+        # chosen before the ships coming the other way are in sight (a USV that overtook to
+        # port at t = 60 s met a head-on ship, 15 km off then, on that side)
         waits = (
-            ctx.standing_on and m.side == 0.0 and ctx.contacts[e.mmsi].now.tcpa_s >= YIELD_TCPA_S
+            (ctx.standing_on or self.waits_while_far)
+            and m.side == 0.0
+            and ctx.contacts[e.mmsi].now.tcpa_s >= YIELD_TCPA_S
         )
         return Opinion(
             f"rule {self.situation.rule} {e.mmsi}",
@@ -265,6 +274,7 @@ class CrossingGiveWay(GiveWay):
 class Overtaking(GiveWay):
     situation = Situation.OVERTAKING
     eases_when_clear = True
+    waits_while_far = True
 
 
 class KeepOutOfTheWay(GiveWay):

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from autopilot.colregs.contact import Contact
+from autopilot.colregs.situations import Situation
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.behaviours.give_way import YIELD_TCPA_S
 from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, Flag, HelmContext, Opinion
@@ -73,6 +74,14 @@ class SafePassing(Quiet):
             inside = (p.widened_m if doubtful else p.risk_passing_m) < c.safe_m
             # nor before that duty presses (see give_way.YIELD_TCPA_S)
             waits = doubtful and c.now.tcpa_s >= YIELD_TCPA_S
+            # a ship overtaken whose CPA is that far off: the overtaking waits (give_way), and
+            # so does the distance wanted from her (it had the USV edge 5 deg to port, towards
+            # a head-on ship coming, 25 min before the slow ship's CPA)
+            far = (
+                e.situation is Situation.OVERTAKING
+                and mmsi not in ctx.engaged
+                and c.now.tcpa_s >= YIELD_TCPA_S
+            )
             out.append(
                 Opinion(
                     f"safe passing {mmsi}",
@@ -80,7 +89,7 @@ class SafePassing(Quiet):
                     veto=inside,
                     cost=ROOM_WEIGHT * room,
                     relax=LAST_RESORT,
-                    applies_from=CONFLICTING_DUTIES if waits else 0,
+                    applies_from=CONFLICTING_DUTIES if waits or far else 0,
                     why=f"pass {mmsi} at least {c.safe_m:.0f} m off",
                 )
             )
