@@ -346,10 +346,11 @@ class StandOn(Quiet):
                 relax=MAY_YIELDS if optional else DEPARTURE,
                 why=f"rule 17 ({e.mmsi}): a substantial action",
             ),
-            # her safe distance (rule 8(d)); under 17(a)(ii) it yields in the same way (a port
-            # turn for an overtaker that would not give way, made under rule 2(b) across the
-            # starboard turn held for a head-on ship nine minutes off, was no "best aid"), under
-            # 17(b) it does not
+            # her safe distance (rule 8(d)); under 17(a)(ii) it yields to a duty to another ship
+            # a level before the action itself does (so that an action no worse for her than
+            # holding on is still taken where one exists: a port turn for an overtaker that
+            # would not give way, made under rule 2(b) across the starboard turn held for a
+            # head-on ship nine minutes off, was no "best aid"); under 17(b) it does not
             Opinion(
                 f"safe passing {e.mmsi}",
                 "8(d)",
