@@ -286,16 +286,22 @@ class StandOn(Quiet):
             why=f"rule 8(b) ({e.mmsi}): the course kept for her left substantially, or kept",
         )
 
-    @staticmethod
-    def _not_worse(ctx: HelmContext, e: Encounter, st: Stand, applies_from: int) -> Opinion | None:
+    def _not_worse(
+        self, ctx: HelmContext, e: Encounter, st: Stand, applies_from: int
+    ) -> Opinion | None:
         """No candidate brings her closer than holding on would (nor inside her safe distance
         where holding on would not): what the stand-on vessel owes the ship keeping out of her
-        way whatever she does (and what the judge's "not making it worse" asks)."""
+        way whatever she does (and what the judge's "not making it worse" asks); and never
+        closer than ``extremis_dcpa_m``, the passing at which she must be acted for whatever
+        she does (held to no worse than holding on, 122 m, a USV turned for a head-on ship
+        towards an overtaker coming up close aboard, who then stopped: 86 m; the falsifier
+        found eight such near misses)."""
         kept = ctx.space.index_of(st.reference_rad, st.reference_speed_m_s)
         if kept is None:
             return None
         passing = ctx.predictions[e.mmsi].risk_passing_m
-        owed = min(ctx.contacts[e.mmsi].safe_m, float(passing[kept]))
+        floor = max(float(passing[kept]), self.table.extremis_dcpa_m)
+        owed = min(ctx.contacts[e.mmsi].safe_m, floor)
         return Opinion(
             f"not worse {e.mmsi}",
             "17(a)(ii)",
