@@ -30,6 +30,11 @@ What each one showed (2026-12-24, standard 9), and what fixed it:
   under 17(a)(ii) was vetoed by the course kept for the other two, and the USV turned 80 deg to
   port under rule 2(b) (17(c) failed for both ships on her port side). Her action may yield to
   the others' duties, but not what an action may never be (to port for her, a round turn).
+* ``0413`` (the falsifier again, on the helm with the causes above): held to no worse than
+  holding on (122 m), the USV turned for a head-on ship towards an overtaker coming up close
+  aboard, who then stopped: 86 m, a near miss. The passing owed to a ship stood on for is
+  never less than the extremis distance (200 m): 310 m, lawful; it does not arrive (the
+  starboard alteration held for the head-on ship, as ``0039``).
 * ``grid_multi2_overtaking_headon`` (of ``scenarios/``, the table's one failing run): a ship
   4.9 km ahead at 2 m/s is in hand 25 min before her CPA, and the USV overtook her to port at
   t = 60 s, before a head-on ship 15.6 km off was in sight; it met that ship on the port side
@@ -57,7 +62,7 @@ CASES = [
 
 #: The cases that do not arrive yet (see above): each an expected failure, strict, so that the
 #: change that makes one arrive has to say so here.
-NOT_ARRIVING = {"falsify-colregs-1-0039"}
+NOT_ARRIVING = {"falsify-colregs-1-0039", "falsify-colregs-1-0413"}
 
 
 def judged(path: Path, out: Path) -> dict:
