@@ -307,7 +307,10 @@ def test_nmea_feed_decoded_by_pyais_and_pynmea2_matches_the_truth(watch):
         if not rows[0]["t_s"] <= t <= rows[-1]["t_s"]:
             continue
         north, east = _at(rows, t, "north_m"), _at(rows, t, "east_m")
-        assert math.hypot(north - n, east - e) < 3.0, (p, t, north, east)
+        # within the AIS resolution and the half second a report's whole UTC second leaves
+        # (a coaster at 6.2 m/s was 3.1 m off at 3.0 m, a CI run of 2026-12-24)
+        slack = 2.0 + 0.5 * _at(rows, t, "sog_m_s")
+        assert math.hypot(north - n, east - e) < slack, (p, t, north, east)
         assert p.speed == pytest.approx(_at(rows, t, "sog_m_s") / KN, abs=0.15)
         assert _angle_off(p.course, _at(rows, t, "cog_deg")) < 0.5
         assert _angle_off(p.heading, _at(rows, t, "heading_deg")) < 1.0
