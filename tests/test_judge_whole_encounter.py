@@ -129,17 +129,20 @@ def test_an_alteration_made_again_after_she_turned_towards_the_own_ship_answers_
     deg to port (to 240) at t = 100 s, towards the USV (on the eased 005 her passing falls
     from about 530 m to about 130 m); the USV alters to 45 at t = 200 s (a minute after a plot
     shows the turn) and eases to 10 at 260 s. The 45 deg answers her turn, a new action, and
-    rule 8(b) is not failed for it (the easing before it is 8(d)'s to judge). Made again at
-    t = 140 s, 15 s after her turn could be read, it is no answer but the first alteration made
-    again (rule 8(b), 25 beyond the 10 allowed)."""
+    rule 8(b) is not failed for it (the easing before it is 8(d)'s to judge); made at t = 110
+    s, 10 s after her track shows the turn, it answers her all the same (standard 10 wanted a
+    minute: a USV 700 m off a coaster turning towards it must not wait one). Made again at
+    t = 90 s, before she turned, it is no answer but the first alteration made again (rule
+    8(b), 25 beyond the 10 allowed), and her turn after it excuses nothing."""
+    for name, again in (("answer", 200), ("prompt", 110)):
+        crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
+        answer = steps(0.0, (20, 40.0), (80, 5.0), (again, 45.0), (again + 60, 10.0))
+        e = the_one(verdict_of(tmp_path / name, [own(answer), crosser], seconds=1500))
+        assert e.situation == "crossing-give-way", e.verdict()
+        assert ("8(b)", "not taken back and made again") not in failed(e), e.verdict()
     crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
-    answer = steps(0.0, (20, 40.0), (80, 5.0), (200, 45.0), (260, 10.0))
-    e = the_one(verdict_of(tmp_path / "a", [own(answer), crosser], seconds=1500))
-    assert e.situation == "crossing-give-way", e.verdict()
-    assert ("8(b)", "not taken back and made again") not in failed(e), e.verdict()
-    crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
-    quick = steps(0.0, (20, 40.0), (80, 5.0), (140, 45.0), (200, 10.0))
-    e = the_one(verdict_of(tmp_path / "b", [own(quick), crosser], seconds=1500))
+    early = steps(0.0, (20, 40.0), (80, 5.0), (90, 45.0), (150, 10.0))
+    e = the_one(verdict_of(tmp_path / "early", [own(early), crosser], seconds=1500))
     assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
 
 

@@ -182,15 +182,19 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
     own asked something new of the own ship: her new motion (``HER_NEW_MOTION_S`` on), against
     the one she steered before (``judge.steered``), on the motion the own ship made then,
     closes the passing by more than ``CLOSES_M``, or takes it to the other side of her, or she
-    has stopped (under ``slow_kn``). Counted from ``reaction_s`` after it: an answer takes a
-    plot and a decision. A yaw of 6 deg away, a speed-up that opens the passing, a lawful turn
-    away that the own ship's own weaving may have prompted, ask nothing (the examiner's
-    cases, 2026-12-24: each had hidden a textbook 8(b) fault)."""
+    has stopped (under ``slow_kn``). Counted from where her course (or speed) made good left
+    the steady one (``judge.steered``): her head swings, and her AIS heading shows it, before
+    her track does, so an alteration made again from then on may answer her (a coaster that
+    turned towards a USV 1.2 km off was answered 7 s after her track showed it, her head
+    then 20 deg round; standard 10 waited a minute and failed that answer). A yaw of 6 deg
+    away, a speed-up that opens the passing, a lawful turn away that the own ship's own
+    weaving may have prompted, ask nothing (the examiner's cases, 2026-12-24: each had
+    hidden a textbook 8(b) fault)."""
     pair, judge = ctx.pair, ctx.judge
     her, own = pair.other, pair.subject
     since = her.steered.since
     n = len(pair)
-    later, lag = samples(pair.t_s, HER_NEW_MOTION_S), samples(pair.t_s, judge.reaction_s)
+    later = samples(pair.t_s, HER_NEW_MOTION_S)
     own_vn, own_ve = own.velocity
     her_vn, her_ve = her.velocity
     out = []
@@ -208,7 +212,7 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
         side_now = np.sign(rn[0] * after[1] - re[0] * after[0])
         stopped = float(np.hypot(her_vn[k], her_ve[k])) < judge.slow_kn * KN
         if now[0] < was[0] - CLOSES_M or side_now != side_was or stopped:
-            cut = i + lag - start
+            cut = i - start
             if 0 < cut < stop - start:
                 out.append(cut)
     return sorted(set(out))
