@@ -41,6 +41,24 @@ What each one showed (2026-12-24, standard 9), and what fixed it:
   and weaved between the two under rule 2(b) for 20 min, and did not arrive. The overtaking
   (and the distance wanted from the ship overtaken) waits while her CPA is 12 min or more off:
   the side is chosen with the head-on ship in hand (40 deg to starboard for both).
+
+From the samples (2026-12-24, standard 11), each an alteration taken back and made again:
+
+* ``sample-2201-0088``, ``sample-4242-0181``: an overtaking eased onto a course just clear of
+  the ship overtaken (passing 650 m for a 650 m clearance) was made again a minute or two later
+  as the tracks moved the passing a few metres under it. The eased course is the one held from
+  there: the action is made again only when the passing falls to the distance that re-opens the
+  risk (575 m for a coaster).
+* ``sample-4242-0038``: overtaking a ship 600 s off (her duty waiting, the CPA 12 min or more
+  away), the USV altered 10 deg for a ship at anchor and 35 deg for the overtaking five minutes
+  later (to her, a succession of small alterations, 8(b)); after easing, the yaw about the eased
+  course (a degree is 50 m of passing) was read as a new risk, and the alteration made again.
+  While a duty waits, the own ship keeps her course or makes its action in full; the risk
+  again is read on the course steered, not on the yaw.
+
+``sample-4242-0181`` did not arrive before these changes either, and does not now (an expected
+failure): 105 deg to starboard for two crossing ships and a ship overtaken, held 15 min until
+the first is past, leaves the USV 3 km off a 4.3 km path when the run ends.
 """
 
 from __future__ import annotations
@@ -62,7 +80,7 @@ CASES = [
 
 #: The cases that do not arrive yet (see above): each an expected failure, strict, so that the
 #: change that makes one arrive has to say so here.
-NOT_ARRIVING = {"falsify-colregs-1-0039", "falsify-colregs-1-0413"}
+NOT_ARRIVING = {"falsify-colregs-1-0039", "falsify-colregs-1-0413", "sample-4242-0181"}
 
 
 def judged(path: Path, out: Path) -> dict:

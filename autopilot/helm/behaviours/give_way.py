@@ -113,9 +113,10 @@ class GiveWay(Quiet):
         return {m for m, x in self.manoeuvres.items() if x.stage is Stage.HOLDING}
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
-        return [
-            self._opinion(ctx, e, self.manoeuvres.get(e.mmsi, Manoeuvre())) for e in self.mine(ctx)
-        ]
+        out: list[Opinion] = []
+        for e in self.mine(ctx):
+            out += self._opinions(ctx, e, self.manoeuvres.get(e.mmsi, Manoeuvre()))
+        return out
 
     def observe(self, ctx: HelmContext, choice: Choice) -> None:
         """What was chosen, as far as each of her manoeuvres goes; forget the ships past."""
@@ -135,8 +136,14 @@ class GiveWay(Quiet):
             elif m.side != 0.0:
                 made = m.side * alteration
                 # held at the largest so far; under rule 2(b) the hold does not bind, and what
-                # was chosen then is what is held from there
-                m.held_rad = made if choice.level >= DEPARTURE else max(m.held_rad, made)
+                # was chosen then is what is held from there; nor does an ease the opinion
+                # allowed (onto a course clear of her for good): the eased course is the one
+                # held from there, so that the passing it was eased to may narrow to the
+                # distance that re-opens the risk before the action is made again (eased to
+                # 667 m for a 650 m clearance, an overtaking went back to its action 96 s
+                # later as the passing wandered below 650 m: taken back and made again)
+                eased = made < m.held_rad - math.radians(self.table.hold_tolerance_deg)
+                m.held_rad = made if choice.level >= DEPARTURE or eased else max(m.held_rad, made)
             m.slowest_m_s = (
                 choice.speed_m_s
                 if choice.level >= DEPARTURE
@@ -167,24 +174,27 @@ class GiveWay(Quiet):
         """Is there risk on the motion steered now (after the action was made)? Inside
         :func:`reclear_m`: below the distance the passing must keep, with room for hysteresis;
         while the own ship stands on for another ship, the firm risk of
-        :meth:`still_at_risk`. While she is still turning onto her action, the motion is the
-        action's course: judged on a course over ground that had not yet come round, a
-        crossing ship was "at risk again" two seconds into the turn, and the size of the second
-        step depended on where in the turn the tick fell (batch and processes then differed by
-        200 m in the passing)."""
+        :meth:`still_at_risk`. The motion is the action's course (the course steered, rule 7)
+        unless the own ship is further round than it: judged on a course over ground that had
+        not yet come round, a crossing ship was "at risk again" two seconds into the turn, and
+        the size of the second step depended on where in the turn the tick fell (batch and
+        processes then differed by 200 m in the passing); judged on the yaw about an eased
+        course, a ship overtaken 600 s off, whose passing moves 50 m with each degree, was at
+        risk again 50 s after the ease (601 m on 359 deg, 820 m on 3.5) and the alteration was
+        made again."""
         c = ctx.contacts[e.mmsi]
         r = ctx.colav.risk
         own_v = ctx.motion.velocity
         action_rad = e.reference_rad + m.side * m.held_rad
-        short = m.side * wrap_pi(action_rad - ctx.motion.course_rad)
-        if m.side != 0.0 and short > math.radians(self.table.hold_tolerance_deg):
+        beyond = m.side * wrap_pi(ctx.motion.course_rad - action_rad)
+        if m.side != 0.0 and beyond <= math.radians(self.table.hold_tolerance_deg):
             own_v = velocity(action_rad, ctx.motion.speed_m_s)
         if ctx.standing_on:
             return firm_risk(ctx, c, own_v)
         now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and passing < reclear_m(c, ctx.colav)
 
-    def _opinion(self, ctx: HelmContext, e: Encounter, m: Manoeuvre) -> Opinion:
+    def _opinions(self, ctx: HelmContext, e: Encounter, m: Manoeuvre) -> list[Opinion]:
         t, s = self.table, ctx.space
         alteration = s.alteration_rad(e.reference_rad)
         minimum, maximum = math.radians(t.min_alteration_deg), math.radians(t.max_alteration_deg)
@@ -239,14 +249,32 @@ class GiveWay(Quiet):
             and m.side == 0.0
             and ctx.contacts[e.mmsi].now.tcpa_s >= YIELD_TCPA_S
         )
-        return Opinion(
-            f"rule {self.situation.rule} {e.mmsi}",
+        unit = f"rule {self.situation.rule} {e.mmsi}"
+        duty = Opinion(
+            unit,
             self.situation.rule,
             veto=veto,
             relax=DEPARTURE,
             applies_from=CONFLICTING_DUTIES if waits else ALL_RULES,
             why=": ".join(why),
         )
+        if not waits:
+            return [duty]
+        # while it waits, the own ship keeps the course steered at first risk or makes the
+        # action in full: altering 10 deg for a ship at anchor while a ship overtaken waited,
+        # then 35 deg for her five minutes later, read (to her) as a succession of small
+        # alterations (rule 8(b))
+        kept = (np.abs(alteration) <= math.radians(t.hold_tolerance_deg)) & (
+            s.speed_m_s >= (1.0 - SPEED_HOLD_FRACTION) * planned - 1e-6
+        )
+        meanwhile = Opinion(
+            f"{unit} waiting",
+            self.situation.rule,
+            veto=veto & ~kept,
+            relax=CONFLICTING_DUTIES,
+            why=f"{why[0]}: waits; no partial action meanwhile",
+        )
+        return [duty, meanwhile]
 
 
 def firm_risk(ctx: Picture, c: Contact, own_v: tuple[float, float]) -> bool:
