@@ -225,12 +225,24 @@ def test_the_same_port_turn_with_a_lawful_other_ship_is_a_violation(tmp_path):
     e, verdict = judged(tmp_path, ships)
     assert not e.departures
     assert ("14", "no alteration to port") in failed(e)
-    # her lawful turn away asks nothing new of the USV: starboard, port and starboard again is
-    # 60 deg taken back and made again all the same (standard 10 first excused it: the
-    # examiner's reading, 2026-12-24)
-    assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 60.0)
+    # starboard 40, then 60 to port through the course and back onto it: the port turn is rule
+    # 14's fault; the starboard action is taken back, not made again (standards 9-11 read the
+    # way back from port as 60 deg of it made again: standard 12 reads each side from 0 up)
+    assert ("8(b)", "not taken back and made again") not in failed(e)
     (theirs,) = [x for x in verdict.others if x.subject_mmsi == TARGET]
     assert not [c for c in theirs.violations if c.kind == "act"], theirs.verdict()
+
+
+def test_starboard_port_and_starboard_again_is_the_action_taken_back_and_made_again(tmp_path):
+    """As above, but from the port turn the USV goes back to 40 deg to starboard at 300 s before
+    it resumes at 400 s: the 40 deg starboard action is taken back (to none: the port turn) and
+    made again, 40 deg, 30 beyond the 10 allowed (her lawful turn away asks nothing new)."""
+    ships = [
+        own(steps(0.0, (20, 40.0), (210, 300.0), (300, 40.0), (400, 0.0))),
+        head_on(steps(180.0, (60, 220.0))),
+    ]
+    e, _ = judged(tmp_path, ships)
+    assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 40.0)
 
 
 def crossing_both_ways(tmp_path, own_course, own_speed=None):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from tests.encounters import OWN, SECOND, TARGET, Ship, own, scenario, steps, write
@@ -125,25 +126,27 @@ def test_an_alteration_taken_back_and_made_again_is_not_readily_apparent(tmp_pat
 
 
 def test_an_alteration_made_again_after_she_turned_towards_the_own_ship_answers_her(tmp_path):
-    """The crossing above: 40 deg at t = 20 s, back to 5 at 80 s; the crossing ship turns 30
-    deg to port (to 240) at t = 100 s, towards the USV (on the eased 005 her passing falls
-    from about 530 m to about 130 m); the USV alters to 45 at t = 200 s (a minute after a plot
-    shows the turn) and eases to 10 at 260 s. The 45 deg answers her turn, a new action, and
-    rule 8(b) is not failed for it (the easing before it is 8(d)'s to judge); made at t = 110
-    s, 10 s after her track shows the turn, it answers her all the same (standard 10 wanted a
-    minute: a USV 700 m off a coaster turning towards it must not wait one). Made again at
-    t = 90 s, before she turned, it is no answer but the first alteration made again (rule
-    8(b), 25 beyond the 10 allowed), and her turn after it excuses nothing."""
+    """The crossing above: 40 deg at t = 20 s, back to 5 at 80 s; the crossing ship turns 10
+    deg to port (to 260) at t = 100 s, towards the USV (on the eased 005 her passing falls
+    from 516 m to 143 m, inside the 500 m safe distance); the USV alters to 45 at t = 200 s
+    (a minute after a plot shows the turn) and eases to 10 at 260 s. The 45 deg answers her
+    turn, a new action, and rule 8(b) is not failed for it (the easing before it is 8(d)'s to
+    judge); made at t = 110 s, 10 s after she put her helm over, it answers her all the same
+    (standard 10 wanted a minute after her track showed it: a USV 700 m off a coaster turning
+    towards it must not wait one). Made again at t = 90 s, before she turned, it is no
+    answer but the first alteration made again (rule 8(b), 25 beyond the 10 allowed), and her
+    turn after it excuses nothing; so is one made at 105 s, too soon to answer her."""
     for name, again in (("answer", 200), ("prompt", 110)):
-        crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
+        crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 260.0)), steps(5.0))
         answer = steps(0.0, (20, 40.0), (80, 5.0), (again, 45.0), (again + 60, 10.0))
         e = the_one(verdict_of(tmp_path / name, [own(answer), crosser], seconds=1500))
         assert e.situation == "crossing-give-way", e.verdict()
         assert ("8(b)", "not taken back and made again") not in failed(e), e.verdict()
-    crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 240.0)), steps(5.0))
-    early = steps(0.0, (20, 40.0), (80, 5.0), (90, 45.0), (150, 10.0))
-    e = the_one(verdict_of(tmp_path / "early", [own(early), crosser], seconds=1500))
-    assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
+    for name, again in (("early", 90), ("too-soon", 105)):
+        crosser = Ship(TARGET, (6000.0, 6000.0), steps(270.0, (100, 260.0)), steps(5.0))
+        early = steps(0.0, (20, 40.0), (80, 5.0), (again, 45.0), (again + 60, 10.0))
+        e = the_one(verdict_of(tmp_path / name, [own(early), crosser], seconds=1500))
+        assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(-25.0)
 
 
 @pytest.mark.parametrize(
@@ -167,6 +170,75 @@ def test_an_action_of_hers_that_asks_nothing_new_excuses_no_vacillation(
     crosser = Ship(TARGET, (6000.0, 6000.0), her_course, her_speed)
     e = the_one(verdict_of(tmp_path, [own(course), crosser], seconds=1500))
     assert failed(e)[("8(b)", "not taken back and made again")] == pytest.approx(10.0 - 35.0)
+
+
+def ramp(*points: tuple[float, float]):
+    """A course (or speed) changed at a steady rate between the given (t, value) points."""
+    ts, vs = zip(*points, strict=True)
+    return lambda t: float(np.interp(t, ts, vs))
+
+
+TOWARDS = steps(270.0, (100, 260.0))  # the crossing ship's 10 deg towards the eased USV
+
+
+@pytest.mark.parametrize(
+    ("own_course", "her_course", "her_speed", "margin"),
+    [
+        # swung back from 95 s at 0.8 deg/s: begun before she turned, read whole before it
+        (
+            ramp(
+                (0, 0.0),
+                (19, 0.0),
+                (20, 40.0),
+                (79, 40.0),
+                (80, 5.0),
+                (95, 5.0),
+                (145, 45.0),
+                (205, 45.0),
+                (206, 10.0),
+            ),
+            TOWARDS,
+            steps(5.0),
+            -25.0,
+        ),
+        # she stops at 100: on the eased course she is then passed 4 km off, nothing asked
+        (
+            steps(0.0, (20, 40.0), (80, 5.0), (105, 45.0), (165, 10.0)),
+            steps(270.0),
+            steps(5.0, (100, 0.0)),
+            -25.0,
+        ),
+        # she yaws 6 deg towards at 100: the passing closes, but stays outside 500 m
+        (
+            steps(0.0, (20, 40.0), (80, 15.0), (135, 45.0), (195, 10.0)),
+            steps(270.0, (100, 264.0)),
+            steps(5.0),
+            -15.0,
+        ),
+        # she turns at 1 deg/s from 100 s: answered at 115 s on her head (her track shows it at
+        # 121 s), 13 s after her head left her course
+        (
+            steps(0.0, (20, 40.0), (80, 5.0), (115, 45.0), (175, 10.0)),
+            ramp((0, 270.0), (100, 270.0), (110, 260.0)),
+            steps(5.0),
+            None,
+        ),
+    ],
+    ids=["swing-begun-before", "stop-that-opens", "yaw-outside-safe", "gradual-answered"],
+)
+def test_what_answers_her_and_what_does_not(tmp_path, own_course, her_course, her_speed, margin):
+    """The examiner's cases for standard 12 (2026-12-24), on the crossing above: an alteration
+    made again answers her only if it begins 10 s or more after her head began to swing (or
+    her speed to change), and only if her action brought her inside the safe distance on the
+    USV's motion then. Each margin is the vacillation's own: 40, 5 and 45 deg (35 taken back
+    and made again, 25 beyond the 10 allowed); 40, 15 and 45 (25, 15 beyond)."""
+    crosser = Ship(TARGET, (6000.0, 6000.0), her_course, her_speed)
+    e = the_one(verdict_of(tmp_path, [own(own_course), crosser], seconds=1500))
+    key = ("8(b)", "not taken back and made again")
+    if margin is None:
+        assert key not in failed(e), e.verdict()
+    else:
+        assert failed(e)[key] == pytest.approx(margin)
 
 
 def test_a_port_turn_for_a_ship_since_stopped_and_the_way_back_take_nothing_back():

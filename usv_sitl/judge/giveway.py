@@ -12,6 +12,7 @@ import numpy as np
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.geometry import closest_approach, distance_after, to_body, wrap180
 from usv_sitl.judge.situation import KN, Situation, would_pass_m
+from usv_sitl.judge.steered import STEADY_DEG as HEAD_STEADY_DEG
 from usv_sitl.judge.temporal import always, samples, window
 from usv_sitl.judge.verdict import Check
 
@@ -160,7 +161,12 @@ def readily_apparent(ctx: Context, size: Check) -> Check | None:
 def reversal(size: np.ndarray) -> tuple[float, int]:
     """The largest alteration taken back and made again: over troughs ``j``, the smaller of the
     fall to it from the largest before it and the rise from it to the largest after it; and
-    where that trough is (0 and the first sample if there is none)."""
+    where that trough is (0 and the first sample if there is none). An alteration to the other
+    side is none to this one (the size is read from 0 up): 38 deg to port, then 57 to
+    starboard for a ship that had stopped, then back to the path is no port alteration made
+    again (read through zero, the way back was 59 deg of it), while starboard 40, port 50,
+    starboard 40 is the first one taken back and made again, 40 deg."""
+    size = np.maximum(size, 0.0)
     if size.size < 3:
         return 0.0, 0
     before = np.maximum.accumulate(size)
@@ -172,29 +178,37 @@ def reversal(size: np.ndarray) -> tuple[float, int]:
 
 #: Her new motion is read this long after her action begins (a plot needs it to show it) ...
 HER_NEW_MOTION_S = 30.0
-#: ... and asks something new of the own ship when, on the own ship's motion then, it closes
-#: the passing by more than this (or takes it to her other side, or she stops)
+#: ... and asks something new of the own ship when, on the own ship's motion then, it brings
+#: her inside the safe distance and closes the passing by more than this (or takes it to her
+#: other side)
 CLOSES_M = 50.0
+#: An alteration made again answers her action if it begins this long after her head began to
+#: swing (or her speed to change), or later: the least time to see her act and put the helm over
+ANSWER_S = 10.0
+#: An alteration still growing by more than this per sample is one manoeuvre (a swing begun
+#: before her action is not split by it)
+GROWING_DEG = 0.05
 
 
 def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
-    """Where, within ``start:stop`` (counted from ``start``), an action of the other ship's
-    own asked something new of the own ship: her new motion (``HER_NEW_MOTION_S`` on), against
-    the one she steered before (``judge.steered``), on the motion the own ship made then,
-    closes the passing by more than ``CLOSES_M``, or takes it to the other side of her, or she
-    has stopped (under ``slow_kn``). Counted from where her course (or speed) made good left
-    the steady one (``judge.steered``): her head swings, and her AIS heading shows it, before
-    her track does, so an alteration made again from then on may answer her (a coaster that
-    turned towards a USV 1.2 km off was answered 7 s after her track showed it, her head
-    then 20 deg round; standard 10 waited a minute and failed that answer). A yaw of 6 deg
-    away, a speed-up that opens the passing, a lawful turn away that the own ship's own
-    weaving may have prompted, ask nothing (the examiner's cases, 2026-12-24: each had
-    hidden a textbook 8(b) fault)."""
+    """Where, within ``start:stop`` (counted from ``start``), an answer to an action of the
+    other ship's own may begin: an action that asked something new of the own ship, her new
+    motion (``HER_NEW_MOTION_S`` on), against the one she steered before (``judge.steered``),
+    on the motion the own ship made then, bringing her inside the safe distance and closing
+    the passing by more than ``CLOSES_M`` or taking it to her other side. From ``ANSWER_S``
+    after her head began to swing (or her speed to change): her head, and her AIS heading,
+    show a turn before her track does (a coaster that turned towards a USV 1.2 km off was
+    answered 7 s after her track showed it, her head then 20 deg round; standard 10 waited a
+    minute after her track and failed that answer). A yaw of 6 deg away, a speed-up that
+    opens the passing, a lawful turn away that the own ship's own weaving may have prompted,
+    a yaw towards or a stop that leave her outside the safe distance, ask nothing (the
+    examiner's cases, 2026-12-24: each had hidden a textbook 8(b) fault)."""
     pair, judge = ctx.pair, ctx.judge
     her, own = pair.other, pair.subject
     since = her.steered.since
     n = len(pair)
-    later = samples(pair.t_s, HER_NEW_MOTION_S)
+    later, answer = samples(pair.t_s, HER_NEW_MOTION_S), samples(pair.t_s, ANSWER_S)
+    safe = pair.safe_distance_m(judge)
     own_vn, own_ve = own.velocity
     her_vn, her_ve = her.velocity
     out = []
@@ -210,36 +224,50 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
         _, now = closest_approach(rn, re, np.array([after[0]]), np.array([after[1]]))
         side_was = np.sign(rn[0] * before[1] - re[0] * before[0])
         side_now = np.sign(rn[0] * after[1] - re[0] * after[0])
-        stopped = float(np.hypot(her_vn[k], her_ve[k])) < judge.slow_kn * KN
-        if now[0] < was[0] - CLOSES_M or side_now != side_was or stopped:
-            cut = i - start
+        closer = now[0] < was[0] - CLOSES_M or side_now != side_was
+        if closer and now[0] < safe[i]:
+            cut = head_swung(her.heading_deg, int(since[i]), i) + answer - start
             if 0 < cut < stop - start:
                 out.append(cut)
     return sorted(set(out))
 
 
+def head_swung(heading_deg: np.ndarray, steady: int, found: int) -> int:
+    """Where her head began to swing for the action her track showed at sample ``found``: the
+    sample after the last one, back from ``found`` to the ``steady`` one, at which her head
+    was still within half ``steered.STEADY_DEG`` of the heading she had there (``found``
+    itself for an action of speed alone)."""
+    off = np.abs((heading_deg[steady : found + 1] - heading_deg[steady] + 180.0) % 360.0 - 180.0)
+    if off[-1] <= HEAD_STEADY_DEG / 2.0:
+        return found
+    still = np.flatnonzero(off <= HEAD_STEADY_DEG / 2.0)
+    return steady + int(still[-1]) + 1 if still.size else steady
+
+
 def split_reversal(
-    size: np.ndarray, cuts: list[int], substantial_deg: float | None = None
+    size: np.ndarray, cuts: list[int], sides: tuple[float, ...] = (1.0,)
 ) -> tuple[float, int]:
     """:func:`reversal` within each stretch between ``cuts``: what is taken back before the
     other ship's own action and made again after it answers her, a new action (judged by its
-    own checks, as the easing before it is by 8(d)), not the first one taken back.
-    ``substantial_deg`` (an alteration, to the first action's side): after her action, the
-    side is the one on which the alteration first reaches that size within the stretch,
-    counting what is held at its start (a port turn for a ship that stopped, from an eased
-    course, then the way back to the path, is that action eased; starboard 40, port 50 and
-    starboard again is the first action taken back and made again)."""
-    edges = [0, *cuts, len(size)]
+    own checks, as the easing before it is by 8(d)), not the first one taken back. Read for
+    each of ``sides`` (+1, -1: an alteration to either side, each from 0 up): a port turn for
+    a ship that stopped, from an eased course, then the way back to the path, is that action
+    eased; starboard 40, port 50 and starboard again is the starboard action taken back and
+    made again; port 35, back to the path and port 20 again, the port one. An alteration
+    still growing at a cut is read whole before it (begun before it could answer her)."""
     best = (0.0, 0)
-    for a, b in itertools.pairwise(edges):
-        part = size[a:b]
-        if substantial_deg is not None and a > 0 and part.size:
-            reached = np.flatnonzero(np.abs(part) >= substantial_deg)
-            if reached.size and part[int(reached[0])] < 0.0:
-                part = -part
-        depth, j = reversal(part)
-        if depth > best[0]:
-            best = (depth, a + j)
+    for side in sides:
+        signed = side * size
+        edges = [0]
+        for c in cuts:
+            while 1 < c < len(signed) and signed[c - 1] > signed[c - 2] + GROWING_DEG:
+                c += 1  # growing into the cut: begun before it
+            edges.append(max(c, edges[-1]))
+        edges.append(len(signed))
+        for a, b in itertools.pairwise(edges):
+            depth, j = reversal(signed[a:b])
+            if depth > best[0]:
+                best = (depth, a + j)
     return best
 
 
@@ -254,10 +282,9 @@ def not_taken_back(ctx: Context) -> Check | None:
     if m.start is None:
         return None
     stop = e.end + 1
-    side = m.main_side(j.substantial_course_deg)
     cuts = her_actions(ctx, m.start, stop)
-    size = side * m.alteration_deg[m.start : stop]
-    course_depth, ci = split_reversal(size, cuts, j.substantial_course_deg)
+    size = m.alteration_deg[m.start : stop]
+    course_depth, ci = split_reversal(size, cuts, sides=(1.0, -1.0))
     cut = (1.0 - m.held_speed_m_s[m.start : stop] / max(m.speed_ref_m_s, 0.1)) * 100.0
     speed_depth, si = split_reversal(cut, cuts)
     speed_tolerance = SPEED_RETURN_FRACTION * 100.0

@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, stee
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "11 (2026-12-24)"
+VERSION = "12 (2026-12-24)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -190,15 +190,24 @@ FIXED: tuple[Fixed, ...] = (
         "her new motion read",
         giveway.HER_NEW_MOTION_S,
         "s",
-        "an action of the other ship's own is read on her motion this long after it began "
-        "(8(b): what the own ship does from its beginning may answer it) ...",
+        "an action of the other ship's own is read on her motion this long after her track "
+        "shows it (8(b): an alteration made again may answer it) ...",
     ),
     Fixed(
         "her action asks something new",
         giveway.CLOSES_M,
         "m",
         "... and asks something new of the own ship when, on the own ship's motion then, it "
-        "closes the passing by more than this (or takes it to her other side, or she stops)",
+        "brings her inside the safe distance and closes the passing by more than this (or "
+        "takes it to her other side) ...",
+    ),
+    Fixed(
+        "an answer to her action",
+        giveway.ANSWER_S,
+        "s",
+        "... and an alteration made again answers it if it begins this long after her head "
+        "began to swing (or her speed to change) or later: the least time to see her act "
+        "and put the helm over; one still growing then is read whole before it",
     ),
     Fixed(
         "settled course look-back",
