@@ -56,6 +56,13 @@ From the samples (2026-12-24, standard 11), each an alteration taken back and ma
   While a duty waits, the own ship keeps her course or makes its action in full; the risk
   again is read on the course steered, not on the yaw.
 
+* ``sample-2201-0004``: keeping clear of a ship overtaken that had stopped, the USV swung 45,
+  0, 45, 0, 355 deg within 20 s as a sailing ship's passing on 45 deg wandered about the risk
+  distance (the "no new risk" veto of a ship not in hand flickering); then turned to port for
+  7 s for a crossing ship not yet in hand, and back to starboard for her when she was. A course
+  not steered now is taken only with a tenth more room than the risk distance, and the course
+  steered is never vetoed as a new risk (a ship it brings into risk is taken in hand).
+
 ``sample-4242-0181`` did not arrive before these changes either, and does not now (an expected
 failure): 105 deg to starboard for two crossing ships and a ship overtaken, held 15 min until
 the first is past, leaves the USV 3 km off a 4.3 km path when the run ends.

@@ -21,17 +21,39 @@ from autopilot.colregs.contact import Contact
 from autopilot.colregs.situations import Situation
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.behaviours.give_way import YIELD_TCPA_S
-from autopilot.helm.opinion import CONFLICTING_DUTIES, LAST_RESORT, Flag, HelmContext, Opinion
-from autopilot.helm.space import Prediction
+from autopilot.helm.opinion import (
+    CONFLICTING_DUTIES,
+    LAST_RESORT,
+    Choice,
+    Flag,
+    HelmContext,
+    Opinion,
+)
+from autopilot.helm.space import STEP_DEG, Prediction, wrap_pi_array
 
 ROOM_WEIGHT = 1.0
 NEAR_SAFES = 8.0  # a ship not in hand within this many of her safe distances is near ...
 WAY_BACK_ROOM = 1.5  # ... and kept at this many risk distances as the own ship goes back ...
 AHEAD_SAFES = 4.0  # ... and her bow not crossed within this many of her safe distances
+#: A course not steered now is taken only if it brings a ship not in hand no closer than this
+#: much beyond the risk distance (the course steered keeps her at the risk distance itself):
+#: hysteresis, so that a passing the tracks move to and fro across the risk distance does not
+#: swing the command between two courses (45, 0, 45, 0, 355 deg in 20 s, as a sailing ship's
+#: passing on 45 deg wandered about 650 m)
+ENTER_MARGIN = 0.1
+STEP_RAD = np.radians(STEP_DEG)  # the course chosen last: within one step of the grid ...
+STEADY_SPEED_FRACTION = 0.1  # ... at a speed within this fraction of the planned one
 
 
 class SafePassing(Quiet):
     name = "safe passing"
+
+    def __init__(self) -> None:
+        #: The course and speed chosen last (the one steered, for ``ENTER_MARGIN``)
+        self.chosen: tuple[float, float] | None = None
+
+    def observe(self, ctx: HelmContext, choice: Choice) -> None:
+        self.chosen = (choice.course_rad, choice.speed_m_s)
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out = []
@@ -95,8 +117,7 @@ class SafePassing(Quiet):
             )
         return out
 
-    @staticmethod
-    def _no_new_risk(ctx: HelmContext, c: Contact, p: Prediction, comfort: float) -> Opinion:
+    def _no_new_risk(self, ctx: HelmContext, c: Contact, p: Prediction, comfort: float) -> Opinion:
         """A ship not in hand: no candidate brings her into risk. A ship lately past and clear
         (the way back to the path): near her (within ``NEAR_SAFES`` of her safe distance), no
         candidate closes her to less than ``WAY_BACK_ROOM`` of the risk distance, nor crosses
@@ -104,15 +125,28 @@ class SafePassing(Quiet):
         before it is taken: not towards a ship still closing, not across the bow of one just
         passed)."""
         closing = p.tcpa_s > 0.0
-        risky = closing & (
-            (p.risk_passing_m < max(comfort, c.safe_m)) | (c.range_m < ctx.colav.risk.inner_range_m)
-        )
+        s, margin = ctx.space, np.full(len(ctx.space), 1.0 + ENTER_MARGIN)
+        held = None
+        if self.chosen is not None:
+            course, speed = self.chosen
+            steered = (np.abs(wrap_pi_array(s.course_rad - course)) <= STEP_RAD) & (
+                np.abs(s.speed_m_s - speed) <= STEADY_SPEED_FRACTION * ctx.planned_speed_m_s
+            )
+            margin[steered] = 1.0
+            held = s.index_of(course, speed)
+        keep = max(comfort, c.safe_m) * margin
+        risky = closing & ((p.risk_passing_m < keep) | (c.range_m < ctx.colav.risk.inner_range_m))
         why = f"bring {c.mmsi} no closer than {comfort:.0f} m"
         if c.mmsi in ctx.passed and c.range_m < NEAR_SAFES * c.safe_m:
-            risky |= closing & (p.risk_passing_m < WAY_BACK_ROOM * max(comfort, c.safe_m))
+            risky |= closing & (p.risk_passing_m < WAY_BACK_ROOM * keep)
             ahead = p.crosses_ahead_m
-            risky |= (ahead > -c.safe_m) & (ahead < AHEAD_SAFES * c.safe_m)
+            risky |= (ahead > -c.safe_m * margin) & (ahead < AHEAD_SAFES * c.safe_m * margin)
             why += f", nor across her bow within {AHEAD_SAFES * c.safe_m:.0f} m"
+        if self.chosen is not None and held is not None:
+            # holding on makes no new risk: a ship it brings into risk is hers to be taken in
+            # hand (a USV that turned to port for 7 s for a crossing ship not yet in hand
+            # turned back to starboard for her when she was: 60, 350, 45 deg)
+            risky[held] = False
         return Opinion(
             f"no new risk {c.mmsi}",
             "7",
