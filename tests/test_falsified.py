@@ -63,6 +63,16 @@ From the samples (2026-12-24, standard 11), each an alteration taken back and ma
   not steered now is taken only with a tenth more room than the risk distance, and the course
   steered is never vetoed as a new risk (a ship it brings into risk is taken in hand).
 
+* ``0481`` (the falsifier on the helm of stop 24): give-way to a crossing ship that turned the
+  wrong way, stand-on for two overtakers, one of which stopped 494 m off: inside her safe
+  distance every course "passed her inside it", rule 2(b)'s two levels took turns, and the USV
+  stopped and started eleven times in two minutes, swinging 315, 0, 155, 315 deg (rule 8(b) by
+  -179, 17(a)(i) by -455). A course that opens the range from a ship already inside her safe
+  distance makes nothing worse; in extremis the course held is left only for one that passes
+  the nearest ship 50 m further off (the cost there is in metres, and the 0.15 of the other
+  levels held nothing). Lawful now; it does not arrive within the drawn duration (on its way
+  back to the path when the run ends).
+
 ``sample-4242-0181`` did not arrive before these changes either, and does not now (an expected
 failure): 105 deg to starboard for two crossing ships and a ship overtaken, held 15 min until
 the first is past, leaves the USV 3 km off a 4.3 km path when the run ends.
@@ -87,7 +97,12 @@ CASES = [
 
 #: The cases that do not arrive yet (see above): each an expected failure, strict, so that the
 #: change that makes one arrive has to say so here.
-NOT_ARRIVING = {"falsify-colregs-1-0039", "falsify-colregs-1-0413", "sample-4242-0181"}
+NOT_ARRIVING = {
+    "falsify-colregs-1-0039",
+    "falsify-colregs-1-0413",
+    "falsify-colregs-1-0481",
+    "sample-4242-0181",
+}
 
 
 def judged(path: Path, out: Path) -> dict:

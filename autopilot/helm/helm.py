@@ -44,6 +44,11 @@ from autopilot.helm.space import Space, predict
 from usv_wire.scenario import Colav
 
 SWITCH_COST = 0.15  # a new choice must be this much cheaper than holding the last one
+#: In extremis (rule 2(b), the largest passing): the course held is left only for one that
+#: passes the nearest ship this much further off, and only for a course that passes her no
+#: closer (at any level): weighed in metres and re-weighed each tick, a USV boxed in by three
+#: ships swung 315, 0, 155, 315 deg and stopped and started eleven times in two minutes
+EXTREMIS_SWITCH_M = 50.0
 WAY_BACK_S = 900.0  # a ship past and clear this recently is one the way back must mind
 SETTLE_WINDOW_S = 10.0
 COG_HEADING_LIMIT_RAD = math.radians(20.0)
@@ -80,6 +85,7 @@ class Helm:
         self.behaviours = behaviours if behaviours is not None else default_behaviours(colav)
         self._headings: deque[tuple[float, float]] = deque()
         self._previous: tuple[float, float] | None = None
+        self._level = ALL_RULES  # the level of the last choice
         self._manoeuvred = False
         self._started_s: float | None = None
 
@@ -169,21 +175,45 @@ class Helm:
         ctx = self.context(picture)
         opinions = [o for b in self.behaviours for o in b.opinions(ctx)]
         level, allowed = self.admissible(ctx, opinions)
+        level, allowed = self.out_of_extremis(ctx, level, allowed)
         cost = np.zeros(len(ctx.space))
         for o in opinions:
             if o.cost is not None and o.applies_from <= level:
                 cost = cost + o.cost
+        switch = SWITCH_COST
         if level == LAST_RESORT:
-            worst = np.min([p.passing_m for p in ctx.predictions.values()], axis=0)
-            cost = -worst
-        index = self.choose(ctx, cost, allowed)
+            cost, switch = -self.nearest_passing_m(ctx), EXTREMIS_SWITCH_M
+        index = self.choose(ctx, cost, allowed, switch)
         choice = Choice(
             index, float(ctx.space.course_rad[index]), float(ctx.space.speed_m_s[index]), level
         )
         for b in self.behaviours:
             b.observe(ctx, choice)
         self._previous = (choice.course_rad, choice.speed_m_s)
+        self._level = level
         return self.command(ctx, choice, opinions)
+
+    @staticmethod
+    def nearest_passing_m(ctx: HelmContext) -> np.ndarray:
+        """Each candidate's passing of the ship it brings nearest."""
+        return np.min([p.passing_m for p in ctx.predictions.values()], axis=0)
+
+    def out_of_extremis(
+        self, ctx: HelmContext, level: int, allowed: np.ndarray
+    ) -> tuple[int, np.ndarray]:
+        """After a choice in extremis, a level above it is taken only for a course that passes
+        the nearest ship no closer than the course held (less ``EXTREMIS_SWITCH_M``): else the
+        helm stays in extremis, and the two levels do not take turns from tick to tick."""
+        if self._level != LAST_RESORT or level == LAST_RESORT or self._previous is None:
+            return level, allowed
+        held = ctx.space.index_of(*self._previous)
+        if held is None or not ctx.predictions:
+            return level, allowed
+        nearest = self.nearest_passing_m(ctx)
+        no_worse = allowed & (nearest >= nearest[held] - EXTREMIS_SWITCH_M)
+        if no_worse.any():
+            return level, no_worse
+        return LAST_RESORT, np.ones(len(ctx.space), dtype=bool)
 
     def along_the_path(self, los: LosOutput) -> Command:
         """With no ship in range, what the behaviours would choose, without asking them: only
@@ -193,7 +223,7 @@ class Helm:
         limit = los.speed_limit_m_s
         course = float(np.asarray(los.course_rad) % (2 * np.pi))
         speed = self.speed if limit is None else min(self.speed, limit)
-        self._previous = (course, speed)
+        self._previous, self._level = (course, speed), ALL_RULES
         back, self._manoeuvred = self._manoeuvred, False
         return Command(
             course,
@@ -247,15 +277,17 @@ class Helm:
                 return level, allowed
         return LAST_RESORT, np.ones(n, dtype=bool)
 
-    def choose(self, ctx: HelmContext, cost: np.ndarray, allowed: np.ndarray) -> int:
+    def choose(
+        self, ctx: HelmContext, cost: np.ndarray, allowed: np.ndarray, switch: float = SWITCH_COST
+    ) -> int:
         """The cheapest allowed candidate; while ships are in hand, the last choice if it is
-        still allowed and not clearly dearer (hysteresis: no command swings between two
+        still allowed and not dearer by ``switch`` (hysteresis: no command swings between two
         near-equal choices). With none in hand the path's course is followed as it moves."""
         masked = np.where(allowed, cost, np.inf)
         best = int(np.argmin(masked))
         if self._previous is not None and ctx.encounters:  # on the path, the path's course
             held = ctx.space.index_of(*self._previous)
-            if held is not None and allowed[held] and masked[held] <= masked[best] + SWITCH_COST:
+            if held is not None and allowed[held] and masked[held] <= masked[best] + switch:
                 return held
         return best
 

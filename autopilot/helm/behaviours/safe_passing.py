@@ -93,7 +93,10 @@ class SafePassing(Quiet):
             # safe distance beyond doubt (even at the far end of the tracks' uncertainty) makes
             # a conflict of duties (as give_way.firm_risk)
             doubtful = ctx.standing_on
-            inside = (p.widened_m if doubtful else p.risk_passing_m) < c.safe_m
+            # already inside it, a course that opens the range makes nothing worse (every
+            # course passed her "inside" from where the USV was, and the helm took turns
+            # between rule 2(b)'s two levels, stopping and starting, 494 m off a ship stopped)
+            inside = ((p.widened_m if doubtful else p.risk_passing_m) < c.safe_m) & (p.tcpa_s > 0.0)
             # nor before that duty presses (see give_way.YIELD_TCPA_S)
             waits = doubtful and c.now.tcpa_s >= YIELD_TCPA_S
             # a ship overtaken whose CPA is that far off: the overtaking waits (give_way), and
