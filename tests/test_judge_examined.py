@@ -63,6 +63,16 @@ def test_a_stand_on_ship_doubling_her_speed_changes_it(tmp_path):
     assert failed(e)[("17(a)(i)", "keep speed")] == pytest.approx(10.0 - 100.0, abs=0.5)
 
 
+def test_a_stand_on_ship_getting_up_from_a_crawl_changes_all_her_speed(tmp_path):
+    """The same at 0.5 m/s (the crossing ship 7 km off, CPA at t = 1400 s), up to 6 m/s at
+    t = 300 s: a change of all her speed (1,100 % of it is no more of a change: the margin is
+    bounded there, 90 points beyond the 10 allowed)."""
+    port = Ship(TARGET, (700.0, -7000.0), steps(90.0), steps(5.0))
+    e = own_encounter(verdict_of(tmp_path, [own(steps(0.0), steps(0.5, (300, 6.0))), port], 2000))
+    assert e.role == "stand-on", e.verdict()
+    assert failed(e)[("17(a)(i)", "keep speed")] == pytest.approx(10.0 - 100.0, abs=0.5)
+
+
 def test_a_nudge_of_the_helm_does_not_make_a_late_action_early(tmp_path):
     """6 deg to starboard at t = 40 s, held, then 40 deg at t = 230 s in a head-on: the
     substantial action began at t = 229 s, due by t = 61 s (TCPA 4 min): 168 s late."""

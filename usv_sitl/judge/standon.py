@@ -57,8 +57,11 @@ def keep_course_and_speed(ctx: Context, until: int) -> list[Check]:
         return []
     why = "until the give-way vessel evidently did not act"
     change = np.abs(ctx.pair.subject.sog_m_s - m.speed_ref_m_s)
-    # a change under half a knot is none another ship could see (a stopped ship's drift)
-    off_speed = np.where(change < UNSEEN_SPEED_M_S, 0.0, change / max(m.speed_ref_m_s, 0.1))
+    # a change under half a knot is none another ship could see (a stopped ship's drift); one
+    # of the whole speed kept or more is a change of all of it (getting under way again from a
+    # crawl of 0.1 m/s read as 4,000 %, and the falsifier walked into margins of -80 there)
+    fraction = np.minimum(change / max(m.speed_ref_m_s, 0.1), 1.0)
+    off_speed = np.where(change < UNSEEN_SPEED_M_S, 0.0, fraction)
     # a change of speed counts when it lasts (10 s), not a dip of a few seconds
     held_n = samples(ctx.t, SPEED_HELD_S)
     speed_margin = rolling_max((j.keep_speed_fraction - off_speed) * 100.0, held_n)
