@@ -13,6 +13,7 @@ import pytest
 
 from tests.encounters import OWN, SECOND, TARGET, Ship, own, scenario, steps, write
 from usv_sitl.judge import assess
+from usv_sitl.judge.giveway import split_reversal
 from usv_sitl.judge.standard import SOURCES, VERSION, lines
 from usv_wire.scenario import Judge
 
@@ -224,7 +225,12 @@ TOWARDS = steps(270.0, (100, 260.0))  # the crossing ship's 10 deg towards the e
             None,
         ),
     ],
-    ids=["swing-begun-before", "stop-that-opens", "yaw-outside-safe", "gradual-answered"],
+    ids=[
+        "swing-begun-before",
+        "stop-that-opens",
+        "yaw-outside-safe",
+        "gradual-answered",
+    ],
 )
 def test_what_answers_her_and_what_does_not(tmp_path, own_course, her_course, her_speed, margin):
     """The examiner's cases for standard 12 (2026-12-24), on the crossing above: an alteration
@@ -239,6 +245,18 @@ def test_what_answers_her_and_what_does_not(tmp_path, own_course, her_course, he
         assert key not in failed(e), e.verdict()
     else:
         assert failed(e)[key] == pytest.approx(margin)
+
+
+def test_an_ease_still_going_on_at_her_action_is_read_whole_before_it():
+    """Standard 14, the reviewer's case, on the alteration itself (1 sample a second): held at
+    40 deg, eased at 1 deg/s to 10 from sample 10 to 40, held, and made again to 45 at sample 60,
+    her action cutting the reading at sample 25, mid-ease. The ease is one manoeuvre, read whole
+    before the cut: nothing taken back and made again after it (standard 12 read the ease's
+    tail, 25 to 10, and the 45: 15 deg)."""
+    size = np.concatenate([np.full(10, 40.0), np.linspace(40.0, 10.0, 31), np.full(19, 10.0)])
+    size = np.concatenate([size, np.full(20, 45.0)])
+    assert split_reversal(size, [25], sides=(1.0, -1.0)) == (0.0, 0)
+    assert split_reversal(size, [], sides=(1.0, -1.0))[0] == pytest.approx(30.0)
 
 
 def test_a_port_turn_for_a_ship_since_stopped_and_the_way_back_take_nothing_back():

@@ -185,8 +185,8 @@ CLOSES_M = 50.0
 #: An alteration made again answers her action if it begins this long after her head began to
 #: swing (or her speed to change), or later: the least time to see her act and put the helm over
 ANSWER_S = 10.0
-#: An alteration still growing by more than this per sample is one manoeuvre (a swing begun
-#: before her action is not split by it)
+#: An alteration still changing by more than this per sample is one manoeuvre (a swing, or an
+#: ease, begun before her action is not split by it)
 GROWING_DEG = 0.05
 
 
@@ -226,7 +226,10 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
         side_now = np.sign(rn[0] * after[1] - re[0] * after[0])
         closer = now[0] < was[0] - CLOSES_M or side_now != side_was
         if closer and now[0] < safe[i]:
-            cut = head_swung(her.heading_deg, int(since[i]), i) + answer - start
+            # her head read at most the time her new motion is read before her track showed
+            # it (a swing of 0.02 deg/s had left the steady band 150 s before)
+            swung = max(head_swung(her.heading_deg, int(since[i]), i), i - later)
+            cut = swung + answer - start
             if 0 < cut < stop - start:
                 out.append(cut)
     return sorted(set(out))
@@ -254,14 +257,14 @@ def split_reversal(
     a ship that stopped, from an eased course, then the way back to the path, is that action
     eased; starboard 40, port 50 and starboard again is the starboard action taken back and
     made again; port 35, back to the path and port 20 again, the port one. An alteration
-    still growing at a cut is read whole before it (begun before it could answer her)."""
+    still changing at a cut is read whole before it (begun before it could answer her)."""
     best = (0.0, 0)
     for side in sides:
         signed = side * size
         edges = [0]
         for c in cuts:
-            while 1 < c < len(signed) and signed[c - 1] > signed[c - 2] + GROWING_DEG:
-                c += 1  # growing into the cut: begun before it
+            while 1 < c < len(signed) and abs(signed[c - 1] - signed[c - 2]) > GROWING_DEG:
+                c += 1  # changing into the cut (made again, or eased): begun before it
             edges.append(max(c, edges[-1]))
         edges.append(len(signed))
         for a, b in itertools.pairwise(edges):

@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, stee
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "13 (2026-12-24)"
+VERSION = "14 (2026-12-24)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -207,7 +207,8 @@ FIXED: tuple[Fixed, ...] = (
         "s",
         "... and an alteration made again answers it if it begins this long after her head "
         "began to swing (or her speed to change) or later: the least time to see her act "
-        "and put the helm over; one still growing then is read whole before it",
+        "and put the helm over (her head read at most 30 s before her track); one still "
+        "changing then is read whole before it",
     ),
     Fixed(
         "settled course look-back",
