@@ -73,6 +73,12 @@ From the samples (2026-12-24, standard 11), each an alteration taken back and ma
   levels held nothing). Lawful now; it does not arrive within the drawn duration (on its way
   back to the path when the run ends).
 
+* ``sample-4242-0077``: standing on for a ship crossing from port while a head-on ship 13 km
+  off waited: the waiting duty's "no partial action" (first written within the helm's 2 deg
+  hold tolerance of the course at first risk with the head-on ship, 4 deg) vetoed the course
+  kept for the crossing ship, 2 deg, and the USV left it for a conflict of duties (17(a)(i)).
+  A course kept is now the one at first risk, the one steered or the path's, within 5 deg.
+
 ``sample-4242-0181`` did not arrive before these changes either, and does not now (an expected
 failure): 105 deg to starboard for two crossing ships and a ship overtaken, held 15 min until
 the first is past, leaves the USV 3 km off a 4.3 km path when the run ends.

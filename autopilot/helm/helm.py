@@ -45,9 +45,12 @@ from usv_wire.scenario import Colav
 
 SWITCH_COST = 0.15  # a new choice must be this much cheaper than holding the last one
 #: In extremis (rule 2(b), the largest passing): the course held is left only for one that
-#: passes the nearest ship this much further off, and only for a course that passes her no
-#: closer (at any level): weighed in metres and re-weighed each tick, a USV boxed in by three
-#: ships swung 315, 0, 155, 315 deg and stopped and started eleven times in two minutes
+#: passes the nearest ship further off by this fraction of that passing (at most
+#: ``EXTREMIS_SWITCH_M``), and a level above is taken only for a course that passes her no
+#: closer than the course held less that, or at her safe distance: weighed in metres and
+#: re-weighed each tick, a USV boxed in by three ships swung 315, 0, 155, 315 deg and stopped
+#: and started eleven times in two minutes
+EXTREMIS_SWITCH_FRACTION = 0.1
 EXTREMIS_SWITCH_M = 50.0
 WAY_BACK_S = 900.0  # a ship past and clear this recently is one the way back must mind
 SETTLE_WINDOW_S = 10.0
@@ -182,7 +185,11 @@ class Helm:
                 cost = cost + o.cost
         switch = SWITCH_COST
         if level == LAST_RESORT:
-            cost, switch = -self.nearest_passing_m(ctx), EXTREMIS_SWITCH_M
+            nearest = self.nearest_passing_m(ctx)
+            cost = -nearest
+            switch = min(
+                EXTREMIS_SWITCH_M, EXTREMIS_SWITCH_FRACTION * max(float(nearest.max()), 0.0)
+            )
         index = self.choose(ctx, cost, allowed, switch)
         choice = Choice(
             index, float(ctx.space.course_rad[index]), float(ctx.space.speed_m_s[index]), level
@@ -210,7 +217,8 @@ class Helm:
         if held is None or not ctx.predictions:
             return level, allowed
         nearest = self.nearest_passing_m(ctx)
-        no_worse = allowed & (nearest >= nearest[held] - EXTREMIS_SWITCH_M)
+        safe = max(c.safe_m for c in ctx.contacts.values())
+        no_worse = allowed & ((nearest >= nearest[held] - EXTREMIS_SWITCH_M) | (nearest >= safe))
         if no_worse.any():
             return level, no_worse
         return LAST_RESORT, np.ones(len(ctx.space), dtype=bool)

@@ -51,6 +51,7 @@ from usv_wire.scenario import GiveWayRule
 SIDE_TOLERANCE_RAD = math.radians(2.0)
 SPEED_HOLD_FRACTION = 0.05  # of the planned speed: a speed reduction held within this
 YIELD_TCPA_S = 720.0  # while standing on for one ship, a give-way duty to another from here
+KEPT_DEG = 5.0  # a course within this of another is that course kept (no action to read)
 
 
 class Stage(enum.Enum):
@@ -264,9 +265,14 @@ class GiveWay(Quiet):
         # action in full: altering 10 deg for a ship at anchor while a ship overtaken waited,
         # then 35 deg for her five minutes later, read (to her) as a succession of small
         # alterations (rule 8(b))
-        kept = (np.abs(alteration) <= math.radians(t.hold_tolerance_deg)) & (
-            s.speed_m_s >= (1.0 - SPEED_HOLD_FRACTION) * planned - 1e-6
-        )
+        # (kept: on the course steered at first risk with her, on the course steered now, as
+        # for another ship stood on for, or on the path's; within a yaw of each)
+        band = math.radians(KEPT_DEG)
+        kept = (
+            (np.abs(alteration) <= band)
+            | (np.abs(s.alteration_rad(ctx.motion.course_rad)) <= band)
+            | (np.abs(s.alteration_rad(ctx.los.course_rad)) <= band)
+        ) & (s.speed_m_s >= (1.0 - SPEED_HOLD_FRACTION) * planned - 1e-6)
         meanwhile = Opinion(
             f"{unit} waiting",
             self.situation.rule,

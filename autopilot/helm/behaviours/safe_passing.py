@@ -15,6 +15,8 @@ level of conflicting duties."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from autopilot.colregs.contact import Contact
@@ -43,17 +45,19 @@ AHEAD_SAFES = 4.0  # ... and her bow not crossed within this many of her safe di
 ENTER_MARGIN = 0.1
 STEP_RAD = np.radians(STEP_DEG)  # the course chosen last: within one step of the grid ...
 STEADY_SPEED_FRACTION = 0.1  # ... at a speed within this fraction of the planned one
+CHOSEN_FRESH_S = 2.0  # a choice older than this was made before a spell on the path
 
 
 class SafePassing(Quiet):
     name = "safe passing"
 
     def __init__(self) -> None:
-        #: The course and speed chosen last (the one steered, for ``ENTER_MARGIN``)
+        #: The course and speed chosen last (the one steered, for ``ENTER_MARGIN``), and when
         self.chosen: tuple[float, float] | None = None
+        self.chosen_s = -math.inf
 
     def observe(self, ctx: HelmContext, choice: Choice) -> None:
-        self.chosen = (choice.course_rad, choice.speed_m_s)
+        self.chosen, self.chosen_s = (choice.course_rad, choice.speed_m_s), ctx.t_s
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out = []
@@ -129,14 +133,19 @@ class SafePassing(Quiet):
         passed)."""
         closing = p.tcpa_s > 0.0
         s, margin = ctx.space, np.full(len(ctx.space), 1.0 + ENTER_MARGIN)
+        # the course steered: the one chosen last (if it was chosen a tick ago, not before the
+        # USV went back to her path), and the one made good
+        steered = np.zeros(len(s), dtype=bool)
         held = None
-        if self.chosen is not None:
-            course, speed = self.chosen
-            steered = (np.abs(wrap_pi_array(s.course_rad - course)) <= STEP_RAD) & (
+        courses = [(ctx.motion.course_rad, ctx.motion.speed_m_s)]
+        if self.chosen is not None and ctx.t_s - self.chosen_s <= CHOSEN_FRESH_S:
+            courses.append(self.chosen)
+            held = s.index_of(*self.chosen)
+        for course, speed in courses:
+            steered |= (np.abs(wrap_pi_array(s.course_rad - course)) <= STEP_RAD) & (
                 np.abs(s.speed_m_s - speed) <= STEADY_SPEED_FRACTION * ctx.planned_speed_m_s
             )
-            margin[steered] = 1.0
-            held = s.index_of(course, speed)
+        margin[steered] = 1.0
         keep = max(comfort, c.safe_m) * margin
         risky = closing & ((p.risk_passing_m < keep) | (c.range_m < ctx.colav.risk.inner_range_m))
         why = f"bring {c.mmsi} no closer than {comfort:.0f} m"
@@ -145,10 +154,14 @@ class SafePassing(Quiet):
             ahead = p.crosses_ahead_m
             risky |= (ahead > -c.safe_m * margin) & (ahead < AHEAD_SAFES * c.safe_m * margin)
             why += f", nor across her bow within {AHEAD_SAFES * c.safe_m:.0f} m"
-        if self.chosen is not None and held is not None:
+        if held is not None:
             # holding on makes no new risk: a ship it brings into risk is hers to be taken in
             # hand (a USV that turned to port for 7 s for a crossing ship not yet in hand
-            # turned back to starboard for her when she was: 60, 350, 45 deg)
+            # turned back to starboard for her when she was: 60, 350, 45 deg); and the way
+            # back, judged when it was chosen, is not given up for a ship lately passed whose
+            # track wanders about its bounds (she is taken back in hand if she comes closer:
+            # exempting only the risk distance here, sample-2201-0004 swung again, and
+            # sample-4242-0015 left the course kept for a stand-on ship)
             risky[held] = False
         return Opinion(
             f"no new risk {c.mmsi}",
