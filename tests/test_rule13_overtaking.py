@@ -43,3 +43,41 @@ def test_the_overtaking_ship_eases_her_alteration_once_clear_and_gets_past():
     assert run.min_separation(1) > 500.0
     assert max(abs(e) for _, _, e, _ in run.own) < 1500.0
     assert abs(run.own[-1][2]) < 100.0
+
+
+def test_while_the_overtaking_waits_no_partial_action_is_taken_for_another_ship():
+    """A ship 3.3 km ahead on the path at 2 m/s (the CPA 1,100 s off: in hand, but the
+    overtaking waits, the CPA 12 min or more away) and a ship at anchor 1.8 km ahead, 300 m off
+    the path: keeping her 500 m off asks a small alteration, which to the ship overtaken would
+    be the first of a succession (sample-4242-0038: 10 deg for the anchored ship, 35 for the
+    overtaking five minutes later; on this bench, 15 deg to port and 35 four minutes later).
+    Every alteration the USV makes is within 5 deg of her course (kept) or substantial (35
+    deg, the overtaking's own minimum)."""
+    slow = Ship(1, 3300.0, 0.0, const(0.0), const(2.0))
+    anchored = Ship(2, 1800.0, 300.0, const(0.0), const(0.0), nav_status=1)
+    run = simulate([slow, anchored], 900)
+    sizes = [abs(turned(c)) for _, c in run.commands]
+    partial = [round(x) for x in sizes if 5.5 < x < 34.5]
+    assert not partial, partial
+    assert max(sizes) >= 34.5
+    assert run.min_separation(2) > 500.0
+
+
+def test_an_eased_overtaking_is_not_made_again_as_the_tracks_wander():
+    """A ship 1.2 km ahead on 003 at 3 m/s, her reported course swinging 5 deg either way each
+    minute (her track's noise): once eased onto a course clear of her, the alteration is not
+    made again (sample-2201-0088: eased to 650 m for a 650 m clearance, made again a minute later
+    as the passing wandered under it; on this bench the helm of stop 24 made it again by 10
+    deg). The eased course is held: once the alteration has fallen from its largest, it never
+    rises again by a step of the candidate grid (5 deg) before she is past."""
+    ship = Ship(1, 1200.0, 50.0, lambda t: 3.0 + (5.0 if (t // 60) % 2 else -5.0), const(3.0))
+    run = simulate([ship], 1500)
+    sizes = [abs(turned(c)) for t, c in run.commands if c.behaviour.startswith("give-way")]
+    largest, worst = 0.0, 0.0
+    trough = None
+    for x in sizes:
+        if x >= largest:
+            largest, trough = x, None
+        trough = x if trough is None or x < trough else trough
+        worst = max(worst, min(largest - trough, x - trough))
+    assert worst < 5.0, worst
