@@ -81,3 +81,19 @@ def test_an_eased_overtaking_is_not_made_again_as_the_tracks_wander():
         trough = x if trough is None or x < trough else trough
         worst = max(worst, min(largest - trough, x - trough))
     assert worst < 5.0, worst
+
+
+def test_the_way_back_after_overtaking_is_eased_and_never_crosses_close_ahead_of_her():
+    """Issue 17's "square return": after a ship was past and clear the USV went back to its
+    path square across the track, 80 deg towards a ship passed 1 km off on the beam. Here,
+    having overtaken a ship at 2 m/s (1.2 km ahead at first) to starboard, the USV goes back at
+    a seamanlike angle (no more than 30 deg off the path's course) and crosses her course line
+    (the path) no nearer ahead of her than four of her safe distances (2 km: the way-back
+    rule of ``safe_passing``, measured here from the two positions)."""
+    run = simulate([Ship(1, 1200.0, 0.0, const(0.0), const(2.0))], 2500)
+    back = [(t, c) for t, c in run.commands if c.behaviour in ("resume", "los") and t > 60.0]
+    assert back and max(abs(turned(c)) for _, c in back) <= 30.0
+    crossed = [(t, n) for t, n, e, _ in run.own if t > 60.0 and abs(e) < 5.0]
+    assert crossed, "never back on the path"
+    t, north = crossed[0]
+    assert north - (1200.0 + 2.0 * t) >= 2000.0 - 50.0
