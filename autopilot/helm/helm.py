@@ -209,8 +209,9 @@ class Helm:
         self, ctx: HelmContext, level: int, allowed: np.ndarray
     ) -> tuple[int, np.ndarray]:
         """After a choice in extremis, a level above it is taken only for a course that passes
-        the nearest ship no closer than the course held (less ``EXTREMIS_SWITCH_M``): else the
-        helm stays in extremis, and the two levels do not take turns from tick to tick."""
+        the nearest ship no closer than the course held (less ``EXTREMIS_SWITCH_M``), or at
+        the largest safe distance of the ships about: else the helm stays in extremis, and
+        the two levels do not take turns from tick to tick."""
         if self._level != LAST_RESORT or level == LAST_RESORT or self._previous is None:
             return level, allowed
         held = ctx.space.index_of(*self._previous)
