@@ -17,9 +17,9 @@ speed action); once the action is made, taking it back by more than ``hold_toler
 the speed back above what was taken off) before the ship is past and clear: it is held, or
 goes further the same way, never eased and made again (rule 8(b): the other ship must be able
 to read it; rule 8(d); the ship overtaking may ease it to a course that carries no risk at all,
-or she would never be past); crossing her course line less than her safe distance ahead of her
-where the rule forbids crossing ahead. All bind at the levels of the rules themselves and are
-dropped only under rule 2(b).
+or she would never be past, and then holds the eased course); crossing her course line less
+than her safe distance ahead of her where the rule forbids crossing ahead. All bind at the
+levels of the rules themselves and are dropped only under rule 2(b).
 
 Each remembers, per ship, what it has done about her (:class:`Manoeuvre`): nothing yet, or an
 action made to a side and held at the largest alteration (and lowest speed) so far."""
@@ -64,8 +64,9 @@ class Stage(enum.Enum):
 @dataclass
 class Manoeuvre:
     """What the own ship has done about one ship: ``side`` (+1 starboard, -1 port, 0 no
-    alteration yet), when it became substantial, the largest alteration to that side so far
-    (rad), the lowest speed chosen, and whether that was a speed action (``slowed``)."""
+    alteration yet), when it became substantial, the alteration to that side held (rad: the
+    largest so far, or the one last eased to), the lowest speed chosen, and whether that was
+    a speed action (``slowed``)."""
 
     side: float = 0.0
     made_s: float | None = None
