@@ -118,7 +118,19 @@ def judged(path: Path, out: Path) -> dict:
     return scoring.score(scenario, read(out, frame, scenario.start_unix_s))
 
 
-@pytest.fixture(scope="module", params=CASES, ids=[p.stem for p in CASES])
+#: Cases whose cause a kinematic test of ``tests/test_rule13_overtaking.py`` also holds (the
+#: waiting overtaking's partial action, the eased overtaking made again): run with ``-m slow``,
+#: to keep the default run well under ten minutes on two cores
+SLOW = {"sample-4242-0038", "sample-2201-0088", "sample-4242-0181"}
+
+
+@pytest.fixture(
+    scope="module",
+    params=[
+        pytest.param(p, id=p.stem, marks=[pytest.mark.slow] if p.stem in SLOW else [])
+        for p in CASES
+    ],
+)
 def case(request, tmp_path_factory) -> tuple[str, dict]:
     path = request.param
     return path.stem, judged(path, tmp_path_factory.mktemp(path.stem))
