@@ -62,11 +62,12 @@ class SafePassing(Quiet):
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out = []
         comfort = ctx.colav.risk.dcpa_m
+        margin, held = self._steered(ctx)
         for mmsi, c in ctx.contacts.items():
             p = ctx.predictions[mmsi]
             e = ctx.encounters.get(mmsi)
             if e is None:
-                out.append(self._no_new_risk(ctx, c, p, comfort))
+                out.append(self._no_new_risk(ctx, c, p, comfort, margin, held))
                 out.append(
                     Opinion(  # once a new risk is allowed, still not inside her safe distance
                         f"safe passing {mmsi}",
@@ -124,14 +125,10 @@ class SafePassing(Quiet):
             )
         return out
 
-    def _no_new_risk(self, ctx: HelmContext, c: Contact, p: Prediction, comfort: float) -> Opinion:
-        """A ship not in hand: no candidate brings her into risk. A ship lately past and clear
-        (the way back to the path): near her (within ``NEAR_SAFES`` of her safe distance), no
-        candidate closes her to less than ``WAY_BACK_ROOM`` of the risk distance, nor crosses
-        her course line ahead of her within ``AHEAD_SAFES`` of it (the way back is judged
-        before it is taken: not towards a ship still closing, not across the bow of one just
-        passed)."""
-        closing = p.tcpa_s > 0.0
+    def _steered(self, ctx: HelmContext) -> tuple[np.ndarray, int | None]:
+        """Each candidate's factor on the room it must keep from a ship not in hand (1 for the
+        course steered, ``1 + ENTER_MARGIN`` for any other), and the course chosen last (None:
+        none fresh). Once a tick: the same for every ship."""
         s, margin = ctx.space, np.full(len(ctx.space), 1.0 + ENTER_MARGIN)
         # the course steered: the one chosen last (if it was chosen a tick ago, not before the
         # USV went back to her path), and the one made good
@@ -146,6 +143,24 @@ class SafePassing(Quiet):
                 np.abs(s.speed_m_s - speed) <= STEADY_SPEED_FRACTION * ctx.planned_speed_m_s
             )
         margin[steered] = 1.0
+        return margin, held
+
+    @staticmethod
+    def _no_new_risk(
+        ctx: HelmContext,
+        c: Contact,
+        p: Prediction,
+        comfort: float,
+        margin: np.ndarray,
+        held: int | None,
+    ) -> Opinion:
+        """A ship not in hand: no candidate brings her into risk. A ship lately past and clear
+        (the way back to the path): near her (within ``NEAR_SAFES`` of her safe distance), no
+        candidate closes her to less than ``WAY_BACK_ROOM`` of the risk distance, nor crosses
+        her course line ahead of her within ``AHEAD_SAFES`` of it (the way back is judged
+        before it is taken: not towards a ship still closing, not across the bow of one just
+        passed)."""
+        closing = p.tcpa_s > 0.0
         keep = max(comfort, c.safe_m) * margin
         risky = closing & ((p.risk_passing_m < keep) | (c.range_m < ctx.colav.risk.inner_range_m))
         why = f"bring {c.mmsi} no closer than {comfort:.0f} m"
