@@ -209,12 +209,26 @@ TOWARDS = steps(270.0, (100, 260.0))  # the crossing ship's 10 deg towards the e
             steps(5.0, (100, 0.0)),
             -25.0,
         ),
-        # she yaws 6 deg towards at 100: the passing closes, but stays outside 500 m
+        # she yaws 6 deg towards at 100: the passing closes, but stays well outside 500 m
         (
             steps(0.0, (20, 40.0), (80, 15.0), (135, 45.0), (195, 10.0)),
             steps(270.0, (100, 264.0)),
             steps(5.0),
             -15.0,
+        ),
+        # 8 deg towards: the passing closes to 675 m, beyond 1.25 safe distances (625 m)
+        (
+            steps(0.0, (20, 40.0), (80, 15.0), (135, 45.0), (195, 10.0)),
+            steps(270.0, (100, 262.0)),
+            steps(5.0),
+            -15.0,
+        ),
+        # 9 deg towards: to 608 m, within them: the second action answers her
+        (
+            steps(0.0, (20, 40.0), (80, 15.0), (135, 45.0), (195, 10.0)),
+            steps(270.0, (100, 261.0)),
+            steps(5.0),
+            None,
         ),
         # she turns at 1 deg/s from 100 s: answered at 115 s on her head (her track shows it at
         # 121 s), 13 s after her head left her course
@@ -229,15 +243,23 @@ TOWARDS = steps(270.0, (100, 260.0))  # the crossing ship's 10 deg towards the e
         "swing-begun-before",
         "stop-that-opens",
         "yaw-outside-safe",
+        "turn-to-675m",
+        "turn-to-608m",
         "gradual-answered",
     ],
 )
 def test_what_answers_her_and_what_does_not(tmp_path, own_course, her_course, her_speed, margin):
     """The examiner's cases for standard 12 (2026-12-24), on the crossing above: an alteration
     made again answers her only if it begins 10 s or more after her head began to swing (or
-    her speed to change), and only if her action brought her inside the safe distance on the
-    USV's motion then. Each margin is the vacillation's own: 40, 5 and 45 deg (35 taken back
-    and made again, 25 beyond the 10 allowed); 40, 15 and 45 (25, 15 beyond)."""
+    her speed to change), and only if her action brought her within 1.25 safe distances (625 m)
+    on the USV's motion then. Each margin is the vacillation's own: 40, 5 and 45 deg (35 taken
+    back and made again, 25 beyond the 10 allowed); 40, 15 and 45 (25, 15 beyond).
+
+    The turns towards (standard 15), worked at t = 125 s when her track shows them: the USV,
+    on 000 for 20 s, 040 for 60 s and 015 for 45 s at 5 m/s, is at (553.9, 212.4) and makes
+    (4.830, 1.294); she, on 270 until t = 100 and then on 270 - d, is at (6000 - 125 sin d,
+    5500 - 125 cos d) and makes (-5 sin d, -5 cos d). The passing |r x v| / |v| of the
+    relative motion is 1207 m for d = 0, 808 m for 6, 675 m for 8 and 608 m for 9."""
     crosser = Ship(TARGET, (6000.0, 6000.0), her_course, her_speed)
     e = the_one(verdict_of(tmp_path, [own(own_course), crosser], seconds=1500))
     key = ("8(b)", "not taken back and made again")

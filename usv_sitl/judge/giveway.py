@@ -179,9 +179,14 @@ def reversal(size: np.ndarray) -> tuple[float, int]:
 #: Her new motion is read this long after her action begins (a plot needs it to show it) ...
 HER_NEW_MOTION_S = 30.0
 #: ... and asks something new of the own ship when, on the own ship's motion then, it brings
-#: her inside the safe distance and closes the passing by more than this (or takes it to her
-#: other side)
+#: her inside ``ASKS_WITHIN`` of the safe distance and closes the passing by more than this (or
+#: takes it to her other side)
 CLOSES_M = 50.0
+#: Within the safe distance and a quarter of it: a ship that knows her only by AIS cannot
+#: tell a passing of 590 m from one of 480, and a turn of hers towards that closes the
+#: passing kept from 790 m to 590 asks the ship keeping out of the way to keep well clear
+#: (rule 16) with a second substantial action; a yaw of hers that leaves 800 m asks nothing
+ASKS_WITHIN = 1.25
 #: An alteration made again answers her action if it begins this long after her head began to
 #: swing (or her speed to change), or later: the least time to see her act and put the helm over
 ANSWER_S = 10.0
@@ -194,14 +199,15 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
     """Where, within ``start:stop`` (counted from ``start``), an answer to an action of the
     other ship's own may begin: an action that asked something new of the own ship, her new
     motion (``HER_NEW_MOTION_S`` on), against the one she steered before (``judge.steered``),
-    on the motion the own ship made then, bringing her inside the safe distance and closing
-    the passing by more than ``CLOSES_M`` or taking it to her other side. From ``ANSWER_S``
+    on the motion the own ship made then, bringing her within ``ASKS_WITHIN`` of the safe
+    distance and closing the passing by more than ``CLOSES_M`` or taking it to her other
+    side. From ``ANSWER_S``
     after her head began to swing (or her speed to change): her head, and her AIS heading,
     show a turn before her track does (a coaster that turned towards a USV 1.2 km off was
     answered 7 s after her track showed it, her head then 20 deg round; standard 10 waited a
     minute after her track and failed that answer). A yaw of 6 deg away, a speed-up that
     opens the passing, a lawful turn away that the own ship's own weaving may have prompted,
-    a yaw towards or a stop that leave her outside the safe distance, ask nothing (the
+    a yaw towards or a stop that leave her well outside the safe distance, ask nothing (the
     examiner's cases, 2026-12-24: each had hidden a textbook 8(b) fault)."""
     pair, judge = ctx.pair, ctx.judge
     her, own = pair.other, pair.subject
@@ -225,7 +231,7 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
         side_was = np.sign(rn[0] * before[1] - re[0] * before[0])
         side_now = np.sign(rn[0] * after[1] - re[0] * after[0])
         closer = now[0] < was[0] - CLOSES_M or side_now != side_was
-        if closer and now[0] < safe[i]:
+        if closer and now[0] < ASKS_WITHIN * safe[i]:
             # her head read at most the time her new motion is read before her track showed
             # it (a swing of 0.02 deg/s had left the steady band 150 s before)
             swung = max(head_swung(her.heading_deg, int(since[i]), i), i - later)

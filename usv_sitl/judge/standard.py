@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, stee
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "14 (2026-12-24)"
+VERSION = "15 (2026-12-24)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -198,8 +198,14 @@ FIXED: tuple[Fixed, ...] = (
         giveway.CLOSES_M,
         "m",
         "... and asks something new of the own ship when, on the own ship's motion then, it "
-        "brings her inside the safe distance and closes the passing by more than this (or "
-        "takes it to her other side) ...",
+        "closes the passing by more than this (or takes it to her other side) ...",
+    ),
+    Fixed(
+        "her action brings her near",
+        giveway.ASKS_WITHIN,
+        "safe distances",
+        "... and brings her within this many of the safe distance (a ship that knows her by "
+        "AIS cannot tell 590 m from 480; keeping well clear, rule 16) ...",
     ),
     Fixed(
         "an answer to her action",
