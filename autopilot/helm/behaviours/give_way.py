@@ -144,7 +144,13 @@ class GiveWay(Quiet):
                 # distance that re-opens the risk before the action is made again (eased to
                 # 667 m for a 650 m clearance, an overtaking went back to its action 96 s
                 # later as the passing wandered below 650 m: taken back and made again)
-                eased = made < m.held_rad - math.radians(self.table.hold_tolerance_deg)
+                tolerance = math.radians(self.table.hold_tolerance_deg)
+                eased = made < m.held_rad - tolerance
+                if made >= m.held_rad + minimum - tolerance:
+                    # a further substantial action is held ``hold_s`` from when it is made, not
+                    # from the first: at risk again with a ship overtaken, 40 deg more was
+                    # chosen and eased 0.3 s later (a 10 deg blip, taken back and made again)
+                    m.made_s = ctx.t_s
                 m.held_rad = made if choice.level >= DEPARTURE or eased else max(m.held_rad, made)
             m.slowest_m_s = (
                 choice.speed_m_s
