@@ -269,6 +269,70 @@ def test_what_answers_her_and_what_does_not(tmp_path, own_course, her_course, he
         assert failed(e)[key] == pytest.approx(margin)
 
 
+COASTER = (6000.0, 2400.0)  # from starboard on 270 at 2 m/s: at (6000, 0) with the USV at 1200 s
+
+
+@pytest.mark.parametrize(
+    ("own_course", "start", "her_course", "her_speed", "margin"),
+    [
+        # the USV's own ease (to 006) leaves 606 m, in the band; her 6 deg yaw at 380 s takes
+        # it to 526 m, still outside 500: the USV's making again corrects its own ease
+        (
+            steps(0.0, (300, 40.0), (360, 6.0), (420, 45.0), (1000, 10.0)),
+            COASTER,
+            steps(270.0, (380, 264.0)),
+            steps(2.0),
+            -24.0,
+        ),
+        # eased to 007 (669 m); her 6 deg yaw closes 79 m, to 590: nothing AIS would show
+        (
+            steps(0.0, (300, 40.0), (360, 7.0), (420, 45.0), (1000, 10.0)),
+            COASTER,
+            steps(270.0, (380, 264.0)),
+            steps(2.0),
+            -23.0,
+        ),
+        # eased to 002, crossing 74 m ahead of her; her 15 deg to starboard at 500 s (rule
+        # 17(a)(ii)) takes it to 590 m astern of her: she relieved the USV, asked nothing
+        (
+            steps(0.0, (20, 40.0), (80, 2.0), (540, 45.0), (1400, 10.0)),
+            (6000.0, 6600.0),
+            steps(270.0, (500, 285.0)),
+            steps(5.0),
+            -28.0,
+        ),
+        # eased to 011 (926 m); she slows 12 % at 100 s 7.5 km off: 534 m, answered at 140 s
+        (
+            steps(0.0, (20, 40.0), (80, 11.0), (140, 45.0), (200, 10.0)),
+            (6000.0, 6000.0),
+            steps(270.0),
+            steps(5.0, (100, 4.4)),
+            None,
+        ),
+    ],
+    ids=["own-ease-in-band", "yaw-closing-79m", "flip-that-opens", "slowing-to-534m"],
+)
+def test_in_the_band_above_the_safe_distance_only_her_clear_closing_asks(
+    tmp_path, own_course, start, her_course, her_speed, margin
+):
+    """The examiner's cases for standard 15 (2026-12-24), worked by 1 Hz dead reckoning at
+    the sample her track shows her action (|r x v| / |v| of the relative motion, the USV on
+    its eased course at 5 m/s): between 500 m and 625 m her action asks something new only
+    from beyond 625 m and closing the passing by more than the band (125 m), and a change of
+    side only inside 500 m. At t = 400 s the coaster is 4.3 km off: on 006 she passes 606 m
+    off before her yaw and 526 m after; on 007, 669 and 590. At 525 s (5.1 km) the crossing
+    74 m ahead becomes 590 m astern. At 125 s (7.5 km) her slowing closes 926 m to 534.
+    Margins: the reversal's own (40, 6, 45: 34 taken back, 24 beyond the 10 allowed; 40, 7,
+    45: 23; 40, 2, 45: 28)."""
+    her = Ship(TARGET, start, her_course, her_speed)
+    e = the_one(verdict_of(tmp_path, [own(own_course), her], seconds=1800))
+    key = ("8(b)", "not taken back and made again")
+    if margin is None:
+        assert key not in failed(e), e.verdict()
+    else:
+        assert failed(e)[key] == pytest.approx(margin)
+
+
 def test_an_ease_still_going_on_at_her_action_is_read_whole_before_it():
     """Standard 14, the reviewer's case, on the alteration itself (1 sample a second): held at
     40 deg, eased at 1 deg/s to 10 from sample 10 to 40, held, and made again to 45 at sample 60,

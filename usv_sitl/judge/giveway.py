@@ -186,6 +186,7 @@ CLOSES_M = 50.0
 #: tell a passing of 590 m from one of 480, and a turn of hers towards that closes the
 #: passing kept from 790 m to 590 asks the ship keeping out of the way to keep well clear
 #: (rule 16) with a second substantial action; a yaw of hers that leaves 800 m asks nothing
+#: (see :func:`asks`)
 ASKS_WITHIN = 1.25
 #: An alteration made again answers her action if it begins this long after her head began to
 #: swing (or her speed to change), or later: the least time to see her act and put the helm over
@@ -199,9 +200,7 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
     """Where, within ``start:stop`` (counted from ``start``), an answer to an action of the
     other ship's own may begin: an action that asked something new of the own ship, her new
     motion (``HER_NEW_MOTION_S`` on), against the one she steered before (``judge.steered``),
-    on the motion the own ship made then, bringing her within ``ASKS_WITHIN`` of the safe
-    distance and closing the passing by more than ``CLOSES_M`` or taking it to her other
-    side. From ``ANSWER_S``
+    on the motion the own ship made then, that :func:`asks` something new. From ``ANSWER_S``
     after her head began to swing (or her speed to change): her head, and her AIS heading,
     show a turn before her track does (a coaster that turned towards a USV 1.2 km off was
     answered 7 s after her track showed it, her head then 20 deg round; standard 10 waited a
@@ -230,8 +229,7 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
         _, now = closest_approach(rn, re, np.array([after[0]]), np.array([after[1]]))
         side_was = np.sign(rn[0] * before[1] - re[0] * before[0])
         side_now = np.sign(rn[0] * after[1] - re[0] * after[0])
-        closer = now[0] < was[0] - CLOSES_M or side_now != side_was
-        if closer and now[0] < ASKS_WITHIN * safe[i]:
+        if asks(float(was[0]), float(now[0]), side_now != side_was, float(safe[i])):
             # her head read at most the time her new motion is read before her track showed
             # it (a swing of 0.02 deg/s had left the steady band 150 s before)
             swung = max(head_swung(her.heading_deg, int(since[i]), i), i - later)
@@ -239,6 +237,21 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
             if 0 < cut < stop - start:
                 out.append(cut)
     return sorted(set(out))
+
+
+def asks(was_m: float, now_m: float, other_side: bool, safe_m: float) -> bool:
+    """Does her action, passing ``was_m`` off before it and ``now_m`` after (on the own ship's
+    motion then), ask something new? Inside the safe distance: closing the passing by more
+    than ``CLOSES_M``, or taking it to her other side. Between it and ``ASKS_WITHIN`` of it
+    (the band AIS cannot resolve): only from beyond the band, and closing the passing by more
+    than the band's width; else the own ship's own ease had put her there, or the change is
+    one AIS would not have shown (the examiner's cases for standard 15: an ease to 604 m and
+    a 6 deg yaw of hers to 526; a yaw closing 669 m to 590; a turn of hers that took a
+    crossing 74 m ahead of her to 590 m astern)."""
+    if now_m < safe_m:
+        return now_m < was_m - CLOSES_M or other_side
+    band = ASKS_WITHIN * safe_m
+    return now_m < band <= was_m and now_m < was_m - (band - safe_m)
 
 
 def head_swung(heading_deg: np.ndarray, steady: int, found: int) -> int:

@@ -205,7 +205,9 @@ FIXED: tuple[Fixed, ...] = (
         giveway.ASKS_WITHIN,
         "safe distances",
         "... and brings her within this many of the safe distance (a ship that knows her by "
-        "AIS cannot tell 590 m from 480; keeping well clear, rule 16) ...",
+        "AIS cannot tell 590 m from 480; keeping well clear, rule 16): between the safe "
+        "distance and this, only from beyond it and closing the passing by more than the "
+        "band, and taking it to her other side counts only inside the safe distance ...",
     ),
     Fixed(
         "an answer to her action",
