@@ -52,6 +52,10 @@ SIDE_TOLERANCE_RAD = math.radians(2.0)
 SPEED_HOLD_FRACTION = 0.05  # of the planned speed: a speed reduction held within this
 YIELD_TCPA_S = 720.0  # while standing on for one ship, a give-way duty to another from here
 KEPT_DEG = 5.0  # a course within this of another is that course kept (no action to read)
+#: A duty never waits for her CPA once she is within this many of her safe distances: early
+#: (rule 16) is a matter of range too (a ship overtaken, 1 km ahead and closed at 1 m/s, was
+#: 16 min from her CPA and left to wait for five minutes at close quarters' door)
+WAIT_RANGE_SAFES = 3.0
 
 
 class Stage(enum.Enum):
@@ -96,8 +100,8 @@ class GiveWay(Quiet):
     #: than she does never brings her past (80 deg off for a ship at 2 m/s, the USV fell back,
     #: 4.3 km off her path for the rest of the run).
     eases_when_clear: bool = False
-    #: The duty waits (binds only once some course yields) while her CPA is ``YIELD_TCPA_S`` or
-    #: more away
+    #: The duty waits (binds only once some course yields) until it :func:`presses` (her CPA
+    #: 12 min off, or she within three of her safe distances)
     waits_while_far: bool = False
 
     def __init__(self, table: GiveWayRule) -> None:
@@ -174,7 +178,7 @@ class GiveWay(Quiet):
             # and only once it presses: a give-way action is early enough at 12 minutes, and
             # leaving the course kept for one ship for another 18 minutes off would trade a
             # duty of now for one that can wait (and that the examiner does not yet see)
-            return firm_risk(ctx, c, v) and c.now.tcpa_s < YIELD_TCPA_S
+            return firm_risk(ctx, c, v) and presses(c)
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
@@ -255,7 +259,7 @@ class GiveWay(Quiet):
         waits = (
             (ctx.standing_on or self.waits_while_far)
             and m.side == 0.0
-            and ctx.contacts[e.mmsi].now.tcpa_s >= YIELD_TCPA_S
+            and not presses(ctx.contacts[e.mmsi])
         )
         unit = f"rule {self.situation.rule} {e.mmsi}"
         duty = Opinion(
@@ -288,6 +292,12 @@ class GiveWay(Quiet):
             why=f"{why[0]}: waits; no partial action meanwhile",
         )
         return [duty, meanwhile]
+
+
+def presses(c: Contact) -> bool:
+    """A duty to her presses (waits no longer) once her CPA is under ``YIELD_TCPA_S`` away or
+    she is within ``WAIT_RANGE_SAFES`` of her safe distance."""
+    return c.now.tcpa_s < YIELD_TCPA_S or c.range_m < WAIT_RANGE_SAFES * c.safe_m
 
 
 def firm_risk(ctx: Picture, c: Contact, own_v: tuple[float, float]) -> bool:

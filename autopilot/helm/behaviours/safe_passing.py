@@ -22,7 +22,7 @@ import numpy as np
 from autopilot.colregs.contact import Contact
 from autopilot.colregs.situations import Situation
 from autopilot.helm.behaviours.base import Quiet
-from autopilot.helm.behaviours.give_way import YIELD_TCPA_S
+from autopilot.helm.behaviours.give_way import presses
 from autopilot.helm.opinion import (
     CONFLICTING_DUTIES,
     LAST_RESORT,
@@ -102,16 +102,12 @@ class SafePassing(Quiet):
             # course passed her "inside" from where the USV was, and the helm took turns
             # between rule 2(b)'s two levels, stopping and starting, 494 m off a ship stopped)
             inside = ((p.widened_m if doubtful else p.risk_passing_m) < c.safe_m) & (p.tcpa_s > 0.0)
-            # nor before that duty presses (see give_way.YIELD_TCPA_S)
-            waits = doubtful and c.now.tcpa_s >= YIELD_TCPA_S
+            # nor before that duty presses (see give_way.presses)
+            waits = doubtful and not presses(c)
             # a ship overtaken whose CPA is that far off: the overtaking waits (give_way), and
             # so does the distance wanted from her (it had the USV edge 5 deg to port, towards
             # a head-on ship coming, 25 min before the slow ship's CPA)
-            far = (
-                e.situation is Situation.OVERTAKING
-                and mmsi not in ctx.engaged
-                and c.now.tcpa_s >= YIELD_TCPA_S
-            )
+            far = e.situation is Situation.OVERTAKING and mmsi not in ctx.engaged and not presses(c)
             out.append(
                 Opinion(
                     f"safe passing {mmsi}",
