@@ -97,3 +97,16 @@ def test_the_way_back_after_overtaking_is_eased_and_never_crosses_close_ahead_of
     assert crossed, "never back on the path"
     t, north = crossed[0]
     assert north - (1200.0 + 2.0 * t) >= 2000.0 - 50.0
+
+
+def test_an_overtaking_already_near_does_not_wait_for_its_far_cpa():
+    """A ship 1,100 m ahead, 100 m to starboard of the path, on 000 at 4 m/s: closed at 1 m/s,
+    her CPA is 1,100 s (18 min) off, so far the overtaking would wait; but she is already
+    within three of her safe distances (1,500 m), and rule 16's early is a matter of range too
+    (falsify-colregs-1-0281: 1 km ahead, she waited five minutes; the judge wants an action
+    before 1,000 m, or within 60 s of the risk). The USV acts within the first minute, and
+    substantially (35 deg or more)."""
+    slow = Ship(1, 1100.0, 100.0, const(0.0), const(4.0))
+    run = simulate([slow], 200)
+    acted = run.first(lambda c: c.behaviour.startswith("give-way") and abs(turned(c)) >= 34.5)
+    assert acted is not None and acted[0] < 60.0, [c.reason for _, c in run.commands[::20]]
