@@ -221,8 +221,12 @@ class GiveWay(Quiet):
             eased = m.side * alteration < m.held_rad - math.radians(t.hold_tolerance_deg)
             seen = m.made_s is not None and ctx.t_s - m.made_s >= t.hold_s
             if self.eases_when_clear and seen:  # clear for good: the CPA inside the horizon,
-                p, r = ctx.predictions[e.mmsi], ctx.colav.risk  # and wide
-                eased &= (p.risk_passing_m < r.dcpa_m) | (p.tcpa_s > r.tcpa_s)
+                p, r = ctx.predictions[e.mmsi], ctx.colav.risk  # and wide: as far beyond the
+                # risk distance as the distance that re-opens it is short of it (eased to 665 m
+                # for a 650 m risk distance, the passing of a ship holding on wandered below the
+                # 575 m that re-opens it a minute later: taken back and made again)
+                wide = 2.0 * r.dcpa_m - reclear_m(ctx.contacts[e.mmsi], ctx.colav)
+                eased &= (p.risk_passing_m < wide) | (p.tcpa_s > r.tcpa_s)
             veto |= eased
         if m.slowed:
             veto |= s.speed_m_s > m.slowest_m_s + SPEED_HOLD_FRACTION * planned
