@@ -597,3 +597,19 @@ def test_a_turn_into_close_quarters_is_no_blend(tmp_path):
     assert mine, "no episode"
     failing = {(c.rule, c.name) for e in mine for c in e.violations}
     assert ("8(d)", "safe distance") in failing, [e.verdict() for e in mine]
+
+
+def test_a_small_turn_before_the_action_is_due_is_not_judged_when_the_record_ends(tmp_path):
+    """sample-4242-0132: arriving, the USV overtakes a ship 2.1 km ahead when the record ends,
+    the last turns of her path read as a 6 deg action. Here: a ship 2,500 m ahead on 000 at
+    3 m/s, the USV on 000 at 5 m/s (closing 2 m/s, TCPA 1,250 s: the risk arises at t = 50 s,
+    inside the 20 min window); 6 deg to port at t = 400 s, 1,700 m off (passing 0.52 m/s x
+    ~860 s = 450 m: still a risk); the record ends at t = 600 s, 1,300 m off, TCPA 650 s:
+    neither 1,000 m nor 4 min, so no action was due yet. The 6 deg is not yet an action too
+    small: the check is undecided, no violation."""
+    slow = Ship(TARGET, (2500.0, 0.0), steps(0.0), steps(3.0))
+    e = the_one(verdict_of(tmp_path, [own(steps(0.0, (400, -6.0))), slow], seconds=600))
+    assert e.situation == "overtaking", e.verdict()
+    (size,) = [c for c in e.checks if c.name == "substantial"]
+    assert not size.passed and not size.determined, size
+    assert not e.violations, e.verdict()

@@ -108,14 +108,21 @@ def substantial(ctx: Context, rule: str) -> Check:
     if _speed_counts(ctx):
         need += f" or {j.substantial_speed_fraction:.0%} speed"
     reason = f"{what}: not substantial (needs {need})"
+    # the record ends before any action was due (a USV arriving while a ship she overtakes is
+    # still 2 km ahead, her path's last turns read as an action): not decided
+    due, decided = ctx.due
+    if due is None and not decided:
+        reason += ", but the record ends before any action was due"
     # the margin of the larger action, each over its own threshold: a speed action that fell
     # short is measured in speed
     course_part = (course + j.substantial_course_deg) / j.substantial_course_deg
     speed_part = (1.0 - fraction) / (1.0 - j.substantial_speed_fraction)
     if _speed_counts(ctx) and speed_part > course_part:
         t = ctx.time(_lowest_speed_at(ctx))
-        return Check(rule, "substantial", False, speed_margin, "%", t, reason, "omission")
-    return Check(rule, "substantial", False, course, "deg", ctx.time(at), reason, "omission")
+        return Check(rule, "substantial", False, speed_margin, "%", t, reason, "omission", decided)
+    return Check(
+        rule, "substantial", False, course, "deg", ctx.time(at), reason, "omission", decided
+    )
 
 
 def _lowest_speed_at(ctx: Context) -> int:
