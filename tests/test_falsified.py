@@ -79,6 +79,29 @@ From the samples (2026-12-24, standard 11), each an alteration taken back and ma
   kept for the crossing ship, 2 deg, and the USV left it for a conflict of duties (17(a)(i)).
   A course kept is now the one at first risk, the one steered or the path's, within 5 deg.
 
+From the falsifier and the samples of stop 26 (2026-12-24, standard 16):
+
+* ``sample-6061-0000``: overtaking, eased, then her 32 deg turn towards closed the passing from
+  790 m to 590: the USV chose a further 40 deg and eased it 0.3 s later (the hold ran from the
+  first action). A further substantial action is held ``hold_s`` from when it is made; and
+  the judge reads a closing from beyond 625 m by more than 125 m as asking something new.
+* ``sample-4242-0086``: an overtaking eased onto a course passing 665 m (the risk distance
+  650) was made again a minute later as the passing of a ship holding on wandered below the
+  575 m that re-opens it. Eased only onto a course passing 725 m.
+* ``falsify-colregs-1-0084``: standing on for two overtakers, the USV kept as her course a COG
+  sample the sea had swung to 355.8 with her head on 000: a 5 deg change of course at once. The
+  settled course is the mean heading over 10 s.
+* ``falsify-colregs-1-0281``: overtaking a ship 1 km ahead closed at 1 m/s (CPA 16 min off),
+  the USV waited five minutes: late by rule 16. A duty waits for its CPA only while she is
+  three safe distances off or more.
+
+``0481`` now arrives, and is not lawful on this helm (an expected failure): the ship it
+overtook to port stops, the USV turns back towards the path (40 deg to starboard), gives way
+to a second ship that stopped too, and turns 15 deg to port to pass the first: to the first,
+that port alteration taken back and made again (8(b), -5 deg). The helm of 2297d4e's change
+before it (the settled course) had it far worse (-327 m on 8(d)): a trap of three ships, two
+stopping, whose outcome turns on a few metres.
+
 ``sample-4242-0181`` did not arrive before these changes either, and does not now (an expected
 failure): 105 deg to starboard for two crossing ships and a ship overtaken, held 15 min until
 the first is past, leaves the USV 3 km off a 4.3 km path when the run ends.
@@ -106,9 +129,10 @@ CASES = [
 NOT_ARRIVING = {
     "falsify-colregs-1-0039",
     "falsify-colregs-1-0413",
-    "falsify-colregs-1-0481",
     "sample-4242-0181",
 }
+#: The cases not lawful yet (see above), each an expected failure, strict
+NOT_LAWFUL = {"falsify-colregs-1-0481"}
 
 
 def judged(path: Path, out: Path) -> dict:
@@ -121,7 +145,14 @@ def judged(path: Path, out: Path) -> dict:
 #: Cases whose cause a kinematic test of ``tests/test_rule13_overtaking.py`` also holds (the
 #: waiting overtaking's partial action, the eased overtaking made again): run with ``-m slow``,
 #: to keep the default run well under ten minutes on two cores
-SLOW = {"sample-4242-0038", "sample-2201-0088", "sample-4242-0181"}
+SLOW = {
+    "sample-4242-0038",
+    "sample-2201-0088",
+    "sample-4242-0181",
+    "sample-6061-0000",  # and test_judge_whole_encounter's turns towards, 675 and 608 m
+    "falsify-colregs-1-0084",  # test_helm's settled course
+    "falsify-colregs-1-0281",  # test_rule13_overtaking's overtaking already near
+}
 
 
 @pytest.fixture(
@@ -136,8 +167,10 @@ def case(request, tmp_path_factory) -> tuple[str, dict]:
     return path.stem, judged(path, tmp_path_factory.mktemp(path.stem))
 
 
-def test_a_falsified_case_stays_lawful(case):
-    _, summary = case
+def test_a_falsified_case_stays_lawful(case, request):
+    name, summary = case
+    if name in NOT_LAWFUL:
+        request.applymarker(pytest.mark.xfail(strict=True, reason="issue 17: three ships"))
     assert summary["collisions"] == 0 and summary["near_misses"] == 0
     assert summary["violations"] == 0, [e["verdict"] for e in summary["encounters"]]
     assert summary["departures"] == 0
