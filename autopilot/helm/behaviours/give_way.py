@@ -77,6 +77,8 @@ class Manoeuvre:
     held_rad: float = 0.0
     slowest_m_s: float = math.inf
     slowed: bool = False
+    #: The duty has pressed (:func:`presses`) once: it waits no more, whatever her CPA does
+    pressed: bool = False
 
     @property
     def stage(self) -> Stage:
@@ -132,6 +134,7 @@ class GiveWay(Quiet):
         minimum = math.radians(self.table.min_alteration_deg)
         for e in mine:
             m = self.manoeuvres.setdefault(e.mmsi, Manoeuvre())
+            m.pressed |= presses(ctx.contacts[e.mmsi])
             alteration = e.alteration_rad(choice.course_rad)
             if m.side == 0.0 and abs(alteration) >= minimum - 1e-6:
                 m.side, m.made_s, m.held_rad = (
@@ -260,9 +263,13 @@ class GiveWay(Quiet):
         # closing a slow ship is in hand 25 minutes before it, and a side chosen then is
         # chosen before the ships coming the other way are in sight (a USV that overtook to
         # port at t = 60 s met a head-on ship, 15 km off then, on that side)
+        # (once it pressed, or once an action was made, by course or by speed, it waits no
+        # more: at 720 s, and at 1,500 m, a waiting overtaking took turns with its action every
+        # 0.3 s, 2.0 and 4.4 m/s, as her CPA and range wandered about them)
         waits = (
             (ctx.standing_on or self.waits_while_far)
-            and m.side == 0.0
+            and m.stage is Stage.NOT_YET
+            and not m.pressed
             and not presses(ctx.contacts[e.mmsi])
         )
         unit = f"rule {self.situation.rule} {e.mmsi}"
