@@ -186,8 +186,8 @@ def reversal(size: np.ndarray) -> tuple[float, int]:
 #: Her new motion is read this long after her action begins (a plot needs it to show it) ...
 HER_NEW_MOTION_S = 30.0
 #: ... and asks something new of the own ship when, on the own ship's motion then, it brings
-#: her inside ``ASKS_WITHIN`` of the safe distance and closes the passing by more than this (or
-#: takes it to her other side)
+#: her inside the safe distance and closes the passing by more than this (or takes it to her
+#: other side), or into the band above it (:func:`asks`)
 CLOSES_M = 50.0
 #: Within the safe distance and a quarter of it: a ship that knows her only by AIS cannot
 #: tell a passing of 590 m from one of 480, and a turn of hers towards that closes the
