@@ -43,9 +43,11 @@ class OwnState:
 
 @dataclass(frozen=True, slots=True)
 class Motion:
-    """The own motion a situation is judged on: course over ground and speed when settled; the
-    planned course and speed while she is still getting under way or turning onto it (a COG of
-    an accelerating, turning boat says nothing about where she will go)."""
+    """The own motion a situation is judged on: the course steered (her mean heading) and her
+    speed over ground when settled; the planned course and speed while she is still getting
+    under way or turning onto it (a COG of an accelerating, turning boat says nothing about
+    where she will go). No set or leeway is in it, as in none of the helm's candidates (each
+    predicted on its heading): the simulated sea has no mean current (see ``Helm.motion``)."""
 
     course_rad: float
     speed_m_s: float

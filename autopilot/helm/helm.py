@@ -100,8 +100,11 @@ class Helm:
         she steers and keeps (rule 17(a)(i) is read on the heading), not a sample of her COG,
         which the sea swings by several degrees about it (an 8 m hull sways 0.12 m/s rms: at
         3.3 m/s a COG of 355.8 with the head on 000, kept by a stand-on USV as 355, was a 5 deg
-        change of course the moment she steered it). Otherwise the course and speed being
-        steered for (the last command, or the path's) stand for the motion."""
+        change of course the moment she steered it). The helm predicts every candidate on its
+        heading, and the motion is one of them; a boat in a steady stream would want the set
+        added to all of them alike (not done: the simulated sea's drift has no mean).
+        Otherwise the course and speed being steered for (the last command, or the path's)
+        stand for the motion."""
         e = self.c.encounters
         self._headings.append((own.t_s, own.heading_rad))
         while self._headings and self._headings[0][0] < own.t_s - SETTLE_WINDOW_S:

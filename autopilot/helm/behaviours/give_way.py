@@ -52,10 +52,12 @@ SIDE_TOLERANCE_RAD = math.radians(2.0)
 SPEED_HOLD_FRACTION = 0.05  # of the planned speed: a speed reduction held within this
 YIELD_TCPA_S = 720.0  # while standing on for one ship, a give-way duty to another from here
 KEPT_DEG = 5.0  # a course within this of another is that course kept (no action to read)
-#: A duty never waits for her CPA once she is within this many of her safe distances: early
-#: (rule 16) is a matter of range too (a ship overtaken, 1 km ahead and closed at 1 m/s, was
-#: 16 min from her CPA and left to wait for five minutes at close quarters' door)
+#: The overtaking never waits for her CPA once she is within this many of her safe distances:
+#: early (rule 16) is a matter of range too (a ship overtaken, 1 km ahead and closed at 1 m/s,
+#: was 16 min from her CPA and left to wait for five minutes at close quarters' door)
 WAIT_RANGE_SAFES = 3.0
+#: The least room an ease leaves beyond the distance that re-opens the risk, of that distance
+EASE_ROOM_FRACTION = 0.1
 
 
 class Stage(enum.Enum):
@@ -77,7 +79,8 @@ class Manoeuvre:
     held_rad: float = 0.0
     slowest_m_s: float = math.inf
     slowed: bool = False
-    #: The duty has pressed (:func:`presses`) once: it waits no more, whatever her CPA does
+    #: The duty has pressed (:func:`presses`, closing) once: it waits no more, whatever her
+    #: CPA does after
     pressed: bool = False
 
     @property
@@ -103,7 +106,7 @@ class GiveWay(Quiet):
     #: 4.3 km off her path for the rest of the run).
     eases_when_clear: bool = False
     #: The duty waits (binds only once some course yields) until it :func:`presses` (her CPA
-    #: 12 min off, or she within three of her safe distances)
+    #: 12 min off) or she is :func:`near` (three of her safe distances)
     waits_while_far: bool = False
 
     def __init__(self, table: GiveWayRule) -> None:
@@ -134,7 +137,8 @@ class GiveWay(Quiet):
         minimum = math.radians(self.table.min_alteration_deg)
         for e in mine:
             m = self.manoeuvres.setdefault(e.mmsi, Manoeuvre())
-            m.pressed |= presses(ctx.contacts[e.mmsi])
+            c = ctx.contacts[e.mmsi]
+            m.pressed |= c.now.closing and presses(c)  # (opening, her TCPA is negative)
             alteration = e.alteration_rad(choice.course_rad)
             if m.side == 0.0 and abs(alteration) >= minimum - 1e-6:
                 m.side, m.made_s, m.held_rad = (
@@ -228,7 +232,9 @@ class GiveWay(Quiet):
                 # risk distance as the distance that re-opens it is short of it (eased to 665 m
                 # for a 650 m risk distance, the passing of a ship holding on wandered below the
                 # 575 m that re-opens it a minute later: taken back and made again)
-                wide = 2.0 * r.dcpa_m - reclear_m(ctx.contacts[e.mmsi], ctx.colav)
+                c = ctx.contacts[e.mmsi]
+                top, again = max(r.dcpa_m, c.safe_m), reclear_m(c, ctx.colav)
+                wide = max(2.0 * top - again, (1.0 + EASE_ROOM_FRACTION) * again)
                 eased &= (p.risk_passing_m < wide) | (p.tcpa_s > r.tcpa_s)
             veto |= eased
         if m.slowed:
@@ -263,15 +269,13 @@ class GiveWay(Quiet):
         # closing a slow ship is in hand 25 minutes before it, and a side chosen then is
         # chosen before the ships coming the other way are in sight (a USV that overtook to
         # port at t = 60 s met a head-on ship, 15 km off then, on that side)
-        # (once it pressed, or once an action was made, by course or by speed, it waits no
-        # more: at 720 s, and at 1,500 m, a waiting overtaking took turns with its action every
-        # 0.3 s, 2.0 and 4.4 m/s, as her CPA and range wandered about them)
-        waits = (
-            (ctx.standing_on or self.waits_while_far)
-            and m.stage is Stage.NOT_YET
-            and not m.pressed
-            and not presses(ctx.contacts[e.mmsi])
-        )
+        # (once it pressed, closing, it waits no more: a waiting overtaking took turns with
+        # its action every 0.3 s, 2.0 and 4.4 m/s, as her CPA wandered about 720 s); while
+        # standing on, by her CPA alone (her range would leave the course kept for one ship
+        # for another 20 min off)
+        c = ctx.contacts[e.mmsi]
+        far = self.waits_while_far and not ctx.standing_on and not near(c)
+        waits = (ctx.standing_on or far) and m.side == 0.0 and not m.pressed and not presses(c)
         unit = f"rule {self.situation.rule} {e.mmsi}"
         duty = Opinion(
             unit,
@@ -306,9 +310,13 @@ class GiveWay(Quiet):
 
 
 def presses(c: Contact) -> bool:
-    """A duty to her presses (waits no longer) once her CPA is under ``YIELD_TCPA_S`` away or
-    she is within ``WAIT_RANGE_SAFES`` of her safe distance."""
-    return c.now.tcpa_s < YIELD_TCPA_S or c.range_m < WAIT_RANGE_SAFES * c.safe_m
+    """A duty to her presses (waits no longer) once her CPA is under ``YIELD_TCPA_S`` away."""
+    return c.now.tcpa_s < YIELD_TCPA_S
+
+
+def near(c: Contact) -> bool:
+    """She is within ``WAIT_RANGE_SAFES`` of her safe distance: an overtaking waits no more."""
+    return c.range_m < WAIT_RANGE_SAFES * c.safe_m
 
 
 def firm_risk(ctx: Picture, c: Contact, own_v: tuple[float, float]) -> bool:
