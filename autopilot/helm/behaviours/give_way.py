@@ -52,9 +52,9 @@ SIDE_TOLERANCE_RAD = math.radians(2.0)
 SPEED_HOLD_FRACTION = 0.05  # of the planned speed: a speed reduction held within this
 YIELD_TCPA_S = 720.0  # while standing on for one ship, a give-way duty to another from here
 KEPT_DEG = 5.0  # a course within this of another is that course kept (no action to read)
-#: The overtaking never waits for her CPA once she is within this many of her safe distances:
-#: early (rule 16) is a matter of range too (a ship overtaken, 1 km ahead and closed at 1 m/s,
-#: was 16 min from her CPA and left to wait for five minutes at close quarters' door)
+#: A duty never waits for her CPA once she is within this many of her safe distances: early
+#: (rule 16) is a matter of range too (a ship overtaken, 1 km ahead and closed at 1 m/s, was
+#: 16 min from her CPA and left to wait for five minutes at close quarters' door)
 WAIT_RANGE_SAFES = 3.0
 #: The least room an ease leaves beyond the distance that re-opens the risk, of that distance
 EASE_ROOM_FRACTION = 0.1
@@ -106,7 +106,7 @@ class GiveWay(Quiet):
     #: 4.3 km off her path for the rest of the run).
     eases_when_clear: bool = False
     #: The duty waits (binds only once some course yields) until it :func:`presses` (her CPA
-    #: 12 min off) or she is :func:`near` (three of her safe distances)
+    #: 12 min off, or she within three of her safe distances)
     waits_while_far: bool = False
 
     def __init__(self, table: GiveWayRule) -> None:
@@ -270,12 +270,16 @@ class GiveWay(Quiet):
         # chosen before the ships coming the other way are in sight (a USV that overtook to
         # port at t = 60 s met a head-on ship, 15 km off then, on that side)
         # (once it pressed, closing, it waits no more: a waiting overtaking took turns with
-        # its action every 0.3 s, 2.0 and 4.4 m/s, as her CPA wandered about 720 s); while
-        # standing on, by her CPA alone (her range would leave the course kept for one ship
-        # for another 20 min off)
-        c = ctx.contacts[e.mmsi]
-        far = self.waits_while_far and not ctx.standing_on and not near(c)
-        waits = (ctx.standing_on or far) and m.side == 0.0 and not m.pressed and not presses(c)
+        # its action every 0.3 s, 2.0 and 4.4 m/s, as her CPA wandered about 720 s). Standing
+        # on, her range presses too: waiting by her CPA alone, a USV overtaking a ship 1 km
+        # ahead while she stood on for another was late by rule 16 (four falsified runs; the
+        # give-way duty comes first, duties.py)
+        waits = (
+            (ctx.standing_on or self.waits_while_far)
+            and m.side == 0.0
+            and not m.pressed
+            and not presses(ctx.contacts[e.mmsi])
+        )
         unit = f"rule {self.situation.rule} {e.mmsi}"
         duty = Opinion(
             unit,
@@ -310,13 +314,9 @@ class GiveWay(Quiet):
 
 
 def presses(c: Contact) -> bool:
-    """A duty to her presses (waits no longer) once her CPA is under ``YIELD_TCPA_S`` away."""
-    return c.now.tcpa_s < YIELD_TCPA_S
-
-
-def near(c: Contact) -> bool:
-    """She is within ``WAIT_RANGE_SAFES`` of her safe distance: an overtaking waits no more."""
-    return c.range_m < WAIT_RANGE_SAFES * c.safe_m
+    """A duty to her presses (waits no longer) once her CPA is under ``YIELD_TCPA_S`` away or
+    she is within ``WAIT_RANGE_SAFES`` of her safe distance."""
+    return c.now.tcpa_s < YIELD_TCPA_S or c.range_m < WAIT_RANGE_SAFES * c.safe_m
 
 
 def firm_risk(ctx: Picture, c: Contact, own_v: tuple[float, float]) -> bool:

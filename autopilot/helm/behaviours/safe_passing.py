@@ -22,7 +22,7 @@ import numpy as np
 from autopilot.colregs.contact import Contact
 from autopilot.colregs.situations import Situation
 from autopilot.helm.behaviours.base import Quiet
-from autopilot.helm.behaviours.give_way import near, presses
+from autopilot.helm.behaviours.give_way import presses
 from autopilot.helm.opinion import (
     CONFLICTING_DUTIES,
     LAST_RESORT,
@@ -107,12 +107,7 @@ class SafePassing(Quiet):
             # a ship overtaken whose CPA is that far off: the overtaking waits (give_way), and
             # so does the distance wanted from her (it had the USV edge 5 deg to port, towards
             # a head-on ship coming, 25 min before the slow ship's CPA)
-            far = (
-                e.situation is Situation.OVERTAKING
-                and mmsi not in ctx.engaged
-                and not presses(c)
-                and not near(c)
-            )
+            far = e.situation is Situation.OVERTAKING and mmsi not in ctx.engaged and not presses(c)
             out.append(
                 Opinion(
                     f"safe passing {mmsi}",
