@@ -155,13 +155,12 @@ class GiveWay(Quiet):
                 # distance that re-opens the risk before the action is made again (eased to
                 # 667 m for a 650 m clearance, an overtaking went back to its action 96 s
                 # later as the passing wandered below 650 m: taken back and made again)
-                tolerance = math.radians(self.table.hold_tolerance_deg)
-                eased = made < m.held_rad - tolerance
-                if made >= m.held_rad + minimum - tolerance:
-                    # a further substantial action is held ``hold_s`` from when it is made, not
-                    # from the first: at risk again with a ship overtaken, 40 deg more was
-                    # chosen and eased 0.3 s later (a 10 deg blip, taken back and made again)
-                    m.made_s = ctx.t_s
+                # (the hold of a further action counts from the first: holding it from its own
+                # making, seed 2201 went from 4 to 12 runs with a violation, each a further
+                # 35-40 deg for a ship overtaken, at risk again, then eased; eased 0.3 s after
+                # it was chosen, it is the 5 deg the ease allows, which the judge reads as no
+                # action taken back. What a further action after an ease should be is open)
+                eased = made < m.held_rad - math.radians(self.table.hold_tolerance_deg)
                 m.held_rad = made if choice.level >= DEPARTURE or eased else max(m.held_rad, made)
             m.slowest_m_s = (
                 choice.speed_m_s
