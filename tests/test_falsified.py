@@ -82,9 +82,10 @@ From the samples (2026-12-24, standard 11), each an alteration taken back and ma
 From the falsifier and the samples of stop 26 (2026-12-24, standard 16):
 
 * ``sample-6061-0000``: overtaking, eased, then her 32 deg turn towards closed the passing from
-  790 m to 590: the USV chose a further 40 deg and eased it 0.3 s later (the hold ran from the
-  first action). A further substantial action is held ``hold_s`` from when it is made; and
-  the judge reads a closing from beyond 625 m by more than 125 m as asking something new.
+  790 m to 590, and the USV altered again: the judge reads a closing from beyond 625 m by more
+  than 125 m as asking something new (standard 15). (The further 40 deg is eased 0.3 s after
+  it is chosen, the hold counting from the first action; held from its own making, it was
+  lawful here, but seed 2201 went from 4 runs with a violation to 12: left open.)
 * ``sample-4242-0086``: an overtaking eased onto a course passing 665 m (the risk distance
   650) was made again a minute later as the passing of a ship holding on wandered below the
   575 m that re-opens it. Eased only onto a course passing 725 m.
