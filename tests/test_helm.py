@@ -63,7 +63,8 @@ def test_the_settled_course_is_the_head_steered_not_a_swing_of_the_cog():
     """falsify-colregs-1-0084: the head steady on 000 at 3.3 m/s, the sea swinging the COG
     4 deg either way (an 8 m hull sways 0.12 m/s rms), 355.8 at the tick the risk arose. The
     course the encounters are judged on, and a stand-on ship keeps, is 000: kept as 355, it
-    was a 5 deg change of course the moment she steered it (rule 17(a)(i))."""
+    was a 5 deg change of course the moment she steered it (rule 17(a)(i)). Her motion over
+    ground is still her COG."""
     from autopilot.helm.helm import Helm
     from usv_wire.scenario import Colav
 
@@ -73,4 +74,5 @@ def test_the_settled_course_is_the_head_steered_not_a_swing_of_the_cog():
         own = OwnState(float(t), 3.3 * t, 0.0, 0.0, math.radians(cog), 3.3)
         motion = helm.motion(own, helm.guidance.update(own.ne))
     assert motion.settled
-    assert math.degrees(motion.course_rad) == pytest.approx(0.0, abs=1e-9)
+    assert math.degrees(motion.kept_rad) == pytest.approx(0.0, abs=1e-9)
+    assert math.degrees(motion.course_rad) == pytest.approx(-4.2)

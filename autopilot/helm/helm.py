@@ -96,15 +96,13 @@ class Helm:
 
     def motion(self, own: OwnState, los: LosOutput) -> Motion:
         """Settled: near the planned speed, COG close to the heading, and the heading steady
-        over the last 10 s; the course is then her mean heading over those 10 s, the course
-        she steers and keeps (rule 17(a)(i) is read on the heading), not a sample of her COG,
-        which the sea swings by several degrees about it (an 8 m hull sways 0.12 m/s rms: at
-        3.3 m/s a COG of 355.8 with the head on 000, kept by a stand-on USV as 355, was a 5 deg
-        change of course the moment she steered it). The helm predicts every candidate on its
-        heading, and the motion is one of them; a boat in a steady stream would want the set
-        added to all of them alike (not done: the simulated sea's drift has no mean).
-        Otherwise the course and speed being steered for (the last command, or the path's)
-        stand for the motion."""
+        over the last 10 s. The course kept is then her mean heading over those 10 s (rule
+        17(a)(i) is read on the heading), not a sample of her COG, which the sea swings by
+        several degrees about it (an 8 m hull sways 0.12 m/s rms: at 3.3 m/s a COG of 355.8
+        with the head on 000, kept by a stand-on USV as 355, was a 5 deg change of course the
+        moment she steered it); her motion's course is still her COG (the mean heading there
+        too, seed 2201 went from 4 runs with a violation to 11). Otherwise the course and speed
+        being steered for (the last command, or the path's) stand for the motion."""
         e = self.c.encounters
         self._headings.append((own.t_s, own.heading_rad))
         while self._headings and self._headings[0][0] < own.t_s - SETTLE_WINDOW_S:
@@ -120,7 +118,7 @@ class Helm:
                 sum(math.sin(h) for _, h in self._headings),
                 sum(math.cos(h) for _, h in self._headings),
             )
-            return Motion(mean, own.sog_m_s, True)
+            return Motion(own.cog_rad, own.sog_m_s, True, steered_rad=mean)
         course, speed = self._previous or (los.course_rad, self.speed)
         return Motion(course, speed if speed > 0.0 else own.sog_m_s, False)
 
