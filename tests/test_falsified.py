@@ -89,9 +89,12 @@ From the falsifier and the samples of stop 26 (2026-12-24, standard 16):
 * ``sample-4242-0086``: an overtaking eased onto a course passing 665 m (the risk distance
   650) was made again a minute later as the passing of a ship holding on wandered below the
   575 m that re-opens it. Eased only onto a course passing 725 m.
-* ``falsify-colregs-1-0084``: standing on for two overtakers, the USV kept as her course a COG
-  sample the sea had swung to 355.8 with her head on 000: a 5 deg change of course at once. The
-  settled course is the mean heading over 10 s.
+* ``falsify-colregs-1-0084`` (an expected failure): standing on for two overtakers, the USV
+  keeps as her course a COG sample the sea had swung to 355.8 with her head on 000: a 5 deg
+  change of course at once (17(a)(i)). The mean heading over 10 s, as the motion's course or
+  only as the course kept, made this case lawful and the falsifier's cases better, and sent
+  seed 2201 from 4 runs with a violation to 11 (a rule 18 side chosen the other way at the
+  first tick, near-equal costs): not kept.
 * ``falsify-colregs-1-0281``: overtaking a ship 1 km ahead closed at 1 m/s (CPA 16 min off),
   the USV waited five minutes: late by rule 16. A duty waits for its CPA only while she is
   three safe distances off or more.
@@ -133,7 +136,7 @@ NOT_ARRIVING = {
     "sample-4242-0181",
 }
 #: The cases not lawful yet (see above), each an expected failure, strict
-NOT_LAWFUL = {"falsify-colregs-1-0481"}
+NOT_LAWFUL = {"falsify-colregs-1-0481", "falsify-colregs-1-0084"}
 
 
 def judged(path: Path, out: Path) -> dict:
@@ -151,7 +154,7 @@ SLOW = {
     "sample-2201-0088",
     "sample-4242-0181",
     "sample-6061-0000",  # and test_judge_whole_encounter's turns towards, 675 and 608 m
-    "falsify-colregs-1-0084",  # test_helm's settled course
+    "falsify-colregs-1-0084",
     "falsify-colregs-1-0281",  # test_rule13_overtaking's overtaking already near
 }
 
@@ -171,7 +174,7 @@ def case(request, tmp_path_factory) -> tuple[str, dict]:
 def test_a_falsified_case_stays_lawful(case, request):
     name, summary = case
     if name in NOT_LAWFUL:
-        request.applymarker(pytest.mark.xfail(strict=True, reason="issue 17: three ships"))
+        request.applymarker(pytest.mark.xfail(strict=True, reason="issue 17: see the docstring"))
     assert summary["collisions"] == 0 and summary["near_misses"] == 0
     assert summary["violations"] == 0, [e["verdict"] for e in summary["encounters"]]
     assert summary["departures"] == 0

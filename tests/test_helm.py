@@ -6,9 +6,6 @@ from __future__ import annotations
 
 import math
 
-import pytest
-
-from autopilot.colregs.contact import OwnState
 from tests.helm_sim import Ship, alteration_deg, const, simulate
 
 
@@ -57,22 +54,3 @@ def test_rule_2b_stops_when_nothing_else_keeps_the_safe_distance():
     assert stopped is not None, [c.reason for _, c in run.commands[:3]]
     assert "rule 2(b)" in stopped[1].reason
     assert min(run.min_separation(s.mmsi) for s in ring) > 450.0
-
-
-def test_the_settled_course_is_the_head_steered_not_a_swing_of_the_cog():
-    """falsify-colregs-1-0084: the head steady on 000 at 3.3 m/s, the sea swinging the COG
-    4 deg either way (an 8 m hull sways 0.12 m/s rms), 355.8 at the tick the risk arose. The
-    course the encounters are judged on, and a stand-on ship keeps, is 000: kept as 355, it
-    was a 5 deg change of course the moment she steered it (rule 17(a)(i)). Her motion over
-    ground is still her COG."""
-    from autopilot.helm.helm import Helm
-    from usv_wire.scenario import Colav
-
-    helm = Helm(Colav(), [(0.0, 0.0), (20000.0, 0.0)], 3.3)
-    swing = [4.0, -4.0] * 5 + [-4.2]
-    for t, cog in enumerate(swing):
-        own = OwnState(float(t), 3.3 * t, 0.0, 0.0, math.radians(cog), 3.3)
-        motion = helm.motion(own, helm.guidance.update(own.ne))
-    assert motion.settled
-    assert math.degrees(motion.kept_rad) == pytest.approx(0.0, abs=1e-9)
-    assert math.degrees(motion.course_rad) == pytest.approx(-4.2)

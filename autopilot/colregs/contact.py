@@ -45,19 +45,11 @@ class OwnState:
 class Motion:
     """The own motion a situation is judged on: course over ground and speed when settled; the
     planned course and speed while she is still getting under way or turning onto it (a COG of
-    an accelerating, turning boat says nothing about where she will go). ``steered_rad``: the
-    course she steers when settled (her mean heading), which is the course a situation's
-    sides and holds are measured from and a stand-on ship keeps (:attr:`kept_rad`)."""
+    an accelerating, turning boat says nothing about where she will go)."""
 
     course_rad: float
     speed_m_s: float
     settled: bool
-    steered_rad: float | None = None
-
-    @property
-    def kept_rad(self) -> float:
-        """The course steered, the one to keep and to measure alterations from."""
-        return self.course_rad if self.steered_rad is None else self.steered_rad
 
     @property
     def velocity(self) -> tuple[float, float]:

@@ -107,7 +107,7 @@ class EncounterBook:
                     c.mmsi,
                     self.situation(c, m),
                     t_s,
-                    m.kept_rad,
+                    m.course_rad,
                     m.speed_m_s,
                     provisional=not m.settled,
                 )
@@ -215,7 +215,7 @@ class EncounterBook:
                         del self.active[mmsi]  # no risk on the settled course after all
                         continue
                     e.situation = self.situation(c, motion)
-                    e.reference_rad, e.reference_speed_m_s = motion.kept_rad, motion.speed_m_s
+                    e.reference_rad, e.reference_speed_m_s = motion.course_rad, motion.speed_m_s
                     e.notes.append(f"classified again on the settled course at t={t_s:.0f} s")
             self.stopped(t_s, e, c)
             if self.past_and_clear(e, c, own_ne, motion, planned_v):

@@ -96,13 +96,8 @@ class Helm:
 
     def motion(self, own: OwnState, los: LosOutput) -> Motion:
         """Settled: near the planned speed, COG close to the heading, and the heading steady
-        over the last 10 s. The course kept is then her mean heading over those 10 s (rule
-        17(a)(i) is read on the heading), not a sample of her COG, which the sea swings by
-        several degrees about it (an 8 m hull sways 0.12 m/s rms: at 3.3 m/s a COG of 355.8
-        with the head on 000, kept by a stand-on USV as 355, was a 5 deg change of course the
-        moment she steered it); her motion's course is still her COG (the mean heading there
-        too, seed 2201 went from 4 runs with a violation to 11). Otherwise the course and speed
-        being steered for (the last command, or the path's) stand for the motion."""
+        over the last 10 s. Otherwise the course and speed being steered for (the last command,
+        or the path's) stand for the motion."""
         e = self.c.encounters
         self._headings.append((own.t_s, own.heading_rad))
         while self._headings and self._headings[0][0] < own.t_s - SETTLE_WINDOW_S:
@@ -114,11 +109,7 @@ class Helm:
             and abs(wrap_pi(own.cog_rad - own.heading_rad)) < COG_HEADING_LIMIT_RAD
         )
         if settled:
-            mean = math.atan2(
-                sum(math.sin(h) for _, h in self._headings),
-                sum(math.cos(h) for _, h in self._headings),
-            )
-            return Motion(own.cog_rad, own.sog_m_s, True, steered_rad=mean)
+            return Motion(own.cog_rad, own.sog_m_s, True)
         course, speed = self._previous or (los.course_rad, self.speed)
         return Motion(course, speed if speed > 0.0 else own.sog_m_s, False)
 
