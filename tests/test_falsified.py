@@ -99,12 +99,10 @@ From the falsifier and the samples of stop 26 (2026-12-24, standard 16):
   the USV waited five minutes: late by rule 16. A duty waits for its CPA only while she is
   three safe distances off or more.
 
-``0481`` now arrives, and is not lawful on this helm (an expected failure): the ship it
-overtook to port stops, the USV turns back towards the path (40 deg to starboard), gives way
-to a second ship that stopped too, and turns 15 deg to port to pass the first: to the first,
-that port alteration taken back and made again (8(b), -5 deg). The helm of 2297d4e's change
-before it (the settled course) had it far worse (-327 m on 8(d)): a trap of three ships, two
-stopping, whose outcome turns on a few metres.
+``0481`` is lawful on this stop's helm and still does not arrive in time (an expected failure).
+On the intermediate helms of stop 26 it arrived but failed 8(b) by 5 deg (with the mean
+heading as the settled course: -327 m on 8(d)): a trap of three ships, two stopping, whose
+outcome turns on a few metres.
 
 ``sample-4242-0181`` did not arrive before these changes either, and does not now (an expected
 failure): 105 deg to starboard for two crossing ships and a ship overtaken, held 15 min until
@@ -133,10 +131,11 @@ CASES = [
 NOT_ARRIVING = {
     "falsify-colregs-1-0039",
     "falsify-colregs-1-0413",
+    "falsify-colregs-1-0481",
     "sample-4242-0181",
 }
 #: The cases not lawful yet (see above), each an expected failure, strict
-NOT_LAWFUL = {"falsify-colregs-1-0481", "falsify-colregs-1-0084"}
+NOT_LAWFUL = {"falsify-colregs-1-0084"}
 
 
 def judged(path: Path, out: Path) -> dict:
