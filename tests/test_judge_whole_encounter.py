@@ -34,6 +34,15 @@ def failed(encounter) -> dict[tuple[str, str], float | None]:
     return {(c.rule, c.name): c.margin for c in encounter.violations}
 
 
+def assert_made_again(encounter, margin: float | None) -> None:
+    """Rule 8(b)'s "not taken back and made again": failed by ``margin``, or (None) passed."""
+    key = ("8(b)", "not taken back and made again")
+    if margin is None:
+        assert key not in failed(encounter), encounter.verdict()
+    else:
+        assert failed(encounter)[key] == pytest.approx(margin)
+
+
 def test_a_port_turn_for_a_ship_dead_ahead_beyond_the_window_is_a_rule_14_matter(tmp_path):
     """A ship dead ahead on a reciprocal course 12.5 km off at 15 m/s (closing 20 m/s, TCPA
     625 s = 10.4 min): beyond the 12 km window, so the risk is not yet there; the USV turns 40
@@ -262,11 +271,7 @@ def test_what_answers_her_and_what_does_not(tmp_path, own_course, her_course, he
     relative motion is 1207 m for d = 0, 808 m for 6, 675 m for 8 and 608 m for 9."""
     crosser = Ship(TARGET, (6000.0, 6000.0), her_course, her_speed)
     e = the_one(verdict_of(tmp_path, [own(own_course), crosser], seconds=1500))
-    key = ("8(b)", "not taken back and made again")
-    if margin is None:
-        assert key not in failed(e), e.verdict()
-    else:
-        assert failed(e)[key] == pytest.approx(margin)
+    assert_made_again(e, margin)
 
 
 COASTER = (6000.0, 2400.0)  # from starboard on 270 at 2 m/s: at (6000, 0) with the USV at 1200 s
@@ -326,11 +331,7 @@ def test_in_the_band_above_the_safe_distance_only_her_clear_closing_asks(
     45: 23; 40, 2, 45: 28)."""
     her = Ship(TARGET, start, her_course, her_speed)
     e = the_one(verdict_of(tmp_path, [own(own_course), her], seconds=1800))
-    key = ("8(b)", "not taken back and made again")
-    if margin is None:
-        assert key not in failed(e), e.verdict()
-    else:
-        assert failed(e)[key] == pytest.approx(margin)
+    assert_made_again(e, margin)
 
 
 def test_an_ease_still_going_on_at_her_action_is_read_whole_before_it():
