@@ -110,3 +110,29 @@ def test_an_overtaking_already_near_does_not_wait_for_its_far_cpa():
     run = simulate([slow], 200)
     acted = run.first(lambda c: c.behaviour.startswith("give-way") and abs(turned(c)) >= 34.5)
     assert acted is not None and acted[0] < 60.0, [c.reason for _, c in run.commands[::20]]
+
+
+def first_side(ship: Ship) -> float:
+    """The side (+1 starboard, -1 port) of the USV's first substantial (35 deg) alteration."""
+    run = simulate([ship], 300)
+    acted = run.first(lambda c: c.behaviour.startswith("give-way") and abs(turned(c)) >= 34.5)
+    assert acted is not None, [c.reason for _, c in run.commands[::20]]
+    return math.copysign(1.0, turned(acted[1]))
+
+
+def test_an_overtaking_with_either_side_near_equal_alters_to_starboard():
+    """A ship 800 m ahead at 2 m/s on the path's course, 40 m to starboard of it; the USV at 5
+    m/s. By hand (the distance from her to the line of the relative motion), passing her 650 m
+    off takes 34 deg to port or 38 deg to starboard. Rule 13 leaves the side to the USV; every
+    other rule leans to starboard (14, 15, 17(c), 19(d)), and a side left to 4 deg is left to
+    the tracks' noise at the first tick (sample-2201-0093: port for a fishing vessel, with a
+    ship crossing from starboard about; the helm of stop 26 turned 40 deg to port here). The
+    USV alters to starboard."""
+    assert first_side(Ship(1, 800.0, 40.0, const(0.0), const(2.0))) == 1.0
+
+
+def test_an_overtaking_that_is_far_shorter_to_port_alters_to_port():
+    """A ship 700 m ahead at 2 m/s, 150 m to starboard of the path: by hand, 35 deg to port
+    passes her 650 m off, and 55 deg to starboard. The leaning to starboard is a preference
+    worth less than that (18 deg of the path's cost), not a veto: the USV alters to port."""
+    assert first_side(Ship(1, 700.0, 150.0, const(0.0), const(2.0))) == -1.0

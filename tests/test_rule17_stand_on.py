@@ -147,3 +147,15 @@ def test_a_slow_overtaker_is_evidently_not_acting_by_range_long_before_her_tcpa_
     assert acted is not None
     assert 423.0 <= acted[0] <= 433.0, (acted[0], acted[1].reason)
     assert run.min_separation(1) > 500.0
+
+
+def test_a_stand_on_action_for_a_ship_dead_astern_is_to_starboard():
+    """A ship 1.2 km dead astern, on the own course at 8 m/s against 5, that never gives way.
+    When the USV must act (17(a)(ii)), the sides are equal by symmetry, and rule 17 forbids only
+    a turn to port for a ship on the port side; every other rule leans to starboard, and a side
+    left to a tie is left to the tracks' noise (the helm of stop 26 turned 60 deg to port here).
+    The action is to starboard."""
+    run = simulate([Ship(1, -1200.0, 0.0, const(0.0), const(8.0))], 400)
+    acted = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
+    assert acted is not None, [c.reason for _, c in run.commands[::40]]
+    assert turned(acted[1]) > 0.0, acted[1].reason

@@ -33,6 +33,23 @@ LEVEL_NAMES = {
     LAST_RESORT: "rule 2(b), in extremis: the largest passing distance: ",
 }
 NEVER = 99
+#: Where the rule leaves the side to the own ship (the ship overtaking, rule 18, the stand-on
+#: ship acting for a ship overtaking her), an action to port costs this much more than one to
+#: starboard (18 deg off the path's course): a port alteration is what the other rules forbid
+#: or discourage (14, 15, 17(c), 19(d)), so among near-equal sides the choice is starboard,
+#: not a coin the tracks' noise tosses at the first tick (with the motion's course a few
+#: tenths of a degree off, a USV chose port for a fishing vessel with a ship crossing from
+#: starboard about, and failed rule 15 for that ship: sample-2201-0093). Port is still taken
+#: where the geometry asks for it by more (as NTNU's SB-MPC weighs course offsets to port,
+#: K_CHI_P, above those to starboard, K_CHI_SB).
+PORT_COST = 0.1
+PORT_TOLERANCE_RAD = np.radians(2.0)
+
+
+def leaning_to_starboard(alteration_rad: np.ndarray) -> np.ndarray:
+    """The cost of each candidate's side, from its alteration (+ starboard) off the course the
+    side is chosen from: ``PORT_COST`` to port, nothing to starboard or on it."""
+    return PORT_COST * (alteration_rad < -PORT_TOLERANCE_RAD)
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,7 @@ from autopilot.helm.opinion import (
     HelmContext,
     Opinion,
     Picture,
+    leaning_to_starboard,
 )
 from usv_wire.scenario import GiveWayRule
 
@@ -238,6 +239,7 @@ class GiveWay(Quiet):
             veto |= eased
         if m.slowed:
             veto |= s.speed_m_s > m.slowest_m_s + SPEED_HOLD_FRACTION * planned
+        cost = None
         if m.side == 0.0 and self.still_at_risk(ctx, e):
             size = side * alteration if side != 0.0 else np.abs(alteration)
             enough = size >= minimum - 1e-6
@@ -245,6 +247,8 @@ class GiveWay(Quiet):
                 enough |= slow & (size >= -SIDE_TOLERANCE_RAD if side != 0.0 else True)
             veto |= ~enough
             why.append("a substantial action")
+            if side == 0.0:
+                cost = leaning_to_starboard(alteration)
         elif m.side != 0.0 and self.at_risk_again(ctx, e, m):
             # she changed (or the passing narrowed): a further substantial action, the same way
             again = m.side * s.alteration_rad(ctx.motion.course_rad)
@@ -284,6 +288,7 @@ class GiveWay(Quiet):
             unit,
             self.situation.rule,
             veto=veto,
+            cost=cost,
             relax=DEPARTURE,
             applies_from=CONFLICTING_DUTIES if waits else ALL_RULES,
             why=": ".join(why),

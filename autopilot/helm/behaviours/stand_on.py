@@ -41,6 +41,7 @@ from autopilot.helm.opinion import (
     Opinion,
     Picture,
     Post,
+    leaning_to_starboard,
 )
 from autopilot.helm.space import wrap_pi_array
 from usv_wire.scenario import StandOn as StandOnTable
@@ -331,12 +332,15 @@ class StandOn(Quiet):
         # head-on ship passed her closer): then she holds on, until 17(b) makes her act; what
         # an action may not be (to port for her, a round turn, taken back) binds all the same
         optional = mode is Mode.ACTING_17A_II and st.side == 0.0
+        cost = 2.0 * room + COMPANY_WEIGHT * in_company(s.velocity, c.velocity, ctx)
+        if st.side == 0.0:  # the side not yet chosen (to port only where 17(c) allows it)
+            cost = cost + leaning_to_starboard(alteration)
         out = [
             Opinion(
                 f"rule 17 {e.mmsi}",
                 mode.value,
                 veto=bounds,
-                cost=2.0 * room + COMPANY_WEIGHT * in_company(s.velocity, c.velocity, ctx),
+                cost=cost,
                 relax=DEPARTURE,
                 why=f"rule 17 ({e.mmsi}, {e.situation.label}): act, "
                 + (
