@@ -11,6 +11,13 @@ def wrap_pi(angle_rad: float) -> float:
     return (angle_rad + math.pi) % math.tau - math.pi
 
 
+def nearest_turn(angle_rad: float, near_rad: float) -> float:
+    """``angle_rad`` plus the whole turns that bring it nearest ``near_rad``: an alteration (to
+    the side held, wrapped to +-180 deg) read on from the one held, so that a departure going
+    on round past the reciprocal of the course it is measured from is still to that side."""
+    return angle_rad + math.tau * round((near_rad - angle_rad) / math.tau)
+
+
 def wrap_2pi(angle_rad: float) -> float:
     return angle_rad % math.tau
 

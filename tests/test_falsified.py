@@ -107,6 +107,16 @@ outcome turns on a few metres.
 ``sample-4242-0181`` did not arrive before these changes either, and does not now (an expected
 failure): 105 deg to starboard for two crossing ships and a ship overtaken, held 15 min until
 the first is past, leaves the USV 3 km off a 4.3 km path when the run ends.
+
+From the samples of stop 27 (2026-12-24, standard 16):
+
+* ``sample-2201-0050``: giving way 70 deg to starboard for a ship crossing from starboard that
+  then turned the wrong way, with a ship overtaken and one at anchor about, the USV found no
+  course within the rules that kept the safe distance and departed under rule 2(b) to 255 deg,
+  across her bow (nearer the path's course than going on round to starboard), and then took
+  turns with the rules' side every 0.3 s (5 and 255 deg): rule 15 twice. Under rule 2(b) each
+  rule a candidate breaks now costs 90 deg of the path's cost, and a departure to the other
+  side is the course held from there (``test_helm``'s departure held, not taken in turns).
 """
 
 from __future__ import annotations
@@ -155,6 +165,7 @@ SLOW = {
     "sample-6061-0000",  # and test_judge_whole_encounter's turns towards, 675 and 608 m
     "falsify-colregs-1-0084",
     "falsify-colregs-1-0281",  # test_rule13_overtaking's overtaking already near
+    "sample-2201-0050",  # test_helm's departure held, not taken in turns with the rules
 }
 
 

@@ -32,6 +32,7 @@ from autopilot.helm.behaviours.stand_on import StandOn
 from autopilot.helm.command import Command
 from autopilot.helm.opinion import (
     ALL_RULES,
+    DEPARTURE,
     LAST_RESORT,
     LEVEL_NAMES,
     Choice,
@@ -52,6 +53,14 @@ SWITCH_COST = 0.15  # a new choice must be this much cheaper than holding the la
 #: and started eleven times in two minutes
 EXTREMIS_SWITCH_FRACTION = 0.1
 EXTREMIS_SWITCH_M = 50.0
+#: Under rule 2(b) the rules dropped still weigh: each rule unit's veto a candidate breaks costs
+#: this much (90 deg of the path's cost), so that the departure is the least one that avoids the
+#: danger, not the one nearest the path (for a crossing ship that turned the wrong way towards
+#: a USV 70 deg to starboard, a swing to 255 deg across her bow, nearer the path's course than
+#: going on round to starboard: rule 15 twice, sample-2201-0050). The path's veto on stopping
+#: and the side an obstacle is passed on (which has its own cost) do not count: rule 8(e)
+#: favours stopping then.
+BROKEN_RULE_COST = 0.5
 WAY_BACK_S = 900.0  # a ship past and clear this recently is one the way back must mind
 SETTLE_WINDOW_S = 10.0
 COG_HEADING_LIMIT_RAD = math.radians(20.0)
@@ -183,6 +192,9 @@ class Helm:
         for o in opinions:
             if o.cost is not None and o.applies_from <= level:
                 cost = cost + o.cost
+            dropped = o.dropped_at(level) if level == DEPARTURE else None
+            if dropped is not None:
+                cost = cost + BROKEN_RULE_COST * dropped
         switch = SWITCH_COST
         if level == LAST_RESORT:
             nearest = self.nearest_passing_m(ctx)

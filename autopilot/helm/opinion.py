@@ -68,6 +68,13 @@ class Opinion:
     def binds(self, level: int) -> bool:
         return self.veto is not None and self.applies_from <= level < self.relax
 
+    def dropped_at(self, level: int) -> np.ndarray | None:
+        """A rule unit's veto (its unit named for its rule) dropped at exactly this level, or
+        None."""
+        if self.unit.startswith("rule") and self.applies_from <= level == self.relax:
+            return self.veto
+        return None
+
 
 class Flag(enum.Enum):
     """What a behaviour tells the others through the helm about a ship (as MOOS-IvP behaviours

@@ -35,7 +35,7 @@ import numpy as np
 from autopilot.colregs.contact import Contact
 from autopilot.colregs.encounters import Encounter, passing_m, reclear_m
 from autopilot.colregs.situations import Situation
-from autopilot.geometry import velocity, wrap_pi
+from autopilot.geometry import nearest_turn, velocity, wrap_pi
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.opinion import (
     ALL_RULES,
@@ -162,7 +162,18 @@ class GiveWay(Quiet):
                 # it was chosen, it is the 5 deg the ease allows, which the judge reads as no
                 # action taken back. What a further action after an ease should be is open)
                 eased = made < m.held_rad - math.radians(self.table.hold_tolerance_deg)
-                m.held_rad = made if choice.level >= DEPARTURE or eased else max(m.held_rad, made)
+                made = nearest_turn(made, m.held_rad)
+                if choice.level >= DEPARTURE and made < -SIDE_TOLERANCE_RAD:
+                    # a departure to the other side (rule 2(b)): that side and that course are
+                    # what is held from there, and from then (held as a negative alteration to
+                    # the first side, it vetoed nothing, and the next tick went back to that
+                    # side at the level of the rules: 5 and 255 deg in turn every 0.3 s,
+                    # sample-2201-0050)
+                    m.side, m.held_rad, m.made_s = -m.side, -made, ctx.t_s
+                else:
+                    m.held_rad = (
+                        made if choice.level >= DEPARTURE or eased else max(m.held_rad, made)
+                    )
             m.slowest_m_s = (
                 choice.speed_m_s
                 if choice.level >= DEPARTURE
@@ -221,7 +232,8 @@ class GiveWay(Quiet):
         slow = s.speed_m_s <= t.speed_fraction * planned + 1e-6
         veto = np.abs(alteration) > maximum
         why = [f"rule {self.situation.rule} ({e.mmsi}, {self.situation.label})"]
-        side = 1.0 if self.starboard_only else m.side
+        # (the side held, once one is: after a departure to port under rule 2(b), port)
+        side = m.side if m.side != 0.0 else (1.0 if self.starboard_only else 0.0)
         if side != 0.0:  # never to the wrong side, nor back across the course steered at first risk
             veto |= side * alteration < -SIDE_TOLERANCE_RAD
         if m.side != 0.0:  # held: never taken back before she is past and clear

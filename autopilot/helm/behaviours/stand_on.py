@@ -27,7 +27,7 @@ import numpy as np
 
 from autopilot.colregs.encounters import Encounter, passing_m
 from autopilot.colregs.situations import Role, Situation
-from autopilot.geometry import velocity
+from autopilot.geometry import nearest_turn, velocity
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.opinion import (
     ALL_RULES,
@@ -189,8 +189,11 @@ class StandOn(Quiet):
                 if st.side == 0.0 and abs(alteration) >= minimum - 1e-6:
                     st.side, st.held_rad = math.copysign(1.0, alteration), abs(alteration)
                 elif st.side != 0.0:
-                    made = st.side * alteration
-                    st.held_rad = made if choice.level >= DEPARTURE else max(st.held_rad, made)
+                    made = nearest_turn(st.side * alteration, st.held_rad)
+                    if choice.level >= DEPARTURE and made < -SIDE_TOLERANCE_RAD:
+                        st.side, st.held_rad = -st.side, -made  # as give_way's departures
+                    else:
+                        st.held_rad = made if choice.level >= DEPARTURE else max(st.held_rad, made)
 
     def must_act(self, ctx: Picture, e: Encounter, st: Stand) -> tuple[Mode, str]:
         """The rule under which the own ship must act now, and why (keeping if not yet)."""
@@ -319,7 +322,8 @@ class StandOn(Quiet):
         slow = s.speed_m_s <= 0.45 * ctx.planned_speed_m_s + 1e-6
         short = ~((size >= math.radians(t.min_alteration_deg) - 1e-6) | slow)
         bounds = np.abs(alteration) > math.radians(t.max_alteration_deg)  # no round turns
-        if e.situation is Situation.CROSSING_STAND_ON:  # 17(c)
+        if e.situation is Situation.CROSSING_STAND_ON and st.side >= 0.0:  # 17(c) (not once
+            # a departure to port under rule 2(b) is the action held)
             bounds |= alteration < -SIDE_TOLERANCE_RAD
         if st.side != 0.0:  # held until past and clear, never back across
             bounds |= st.side * alteration < st.held_rad - HOLD_TOLERANCE_RAD
