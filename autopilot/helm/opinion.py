@@ -43,13 +43,14 @@ NEVER = 99
 #: where the geometry asks for it by more (as NTNU's SB-MPC weighs course offsets to port,
 #: K_CHI_P, above those to starboard, K_CHI_SB).
 PORT_COST = 0.1
-PORT_TOLERANCE_RAD = np.radians(2.0)
+#: An alteration within this of the course it is measured from is to neither side
+SIDE_TOLERANCE_RAD = np.radians(2.0)
 
 
 def leaning_to_starboard(alteration_rad: np.ndarray) -> np.ndarray:
     """The cost of each candidate's side, from its alteration (+ starboard) off the course the
     side is chosen from: ``PORT_COST`` to port, nothing to starboard or on it."""
-    return PORT_COST * (alteration_rad < -PORT_TOLERANCE_RAD)
+    return PORT_COST * (alteration_rad < -SIDE_TOLERANCE_RAD)
 
 
 @dataclass(frozen=True)

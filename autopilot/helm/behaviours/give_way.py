@@ -41,6 +41,7 @@ from autopilot.helm.opinion import (
     ALL_RULES,
     CONFLICTING_DUTIES,
     DEPARTURE,
+    SIDE_TOLERANCE_RAD,
     Choice,
     HelmContext,
     Opinion,
@@ -49,7 +50,6 @@ from autopilot.helm.opinion import (
 )
 from usv_wire.scenario import GiveWayRule
 
-SIDE_TOLERANCE_RAD = math.radians(2.0)
 SPEED_HOLD_FRACTION = 0.05  # of the planned speed: a speed reduction held within this
 YIELD_TCPA_S = 720.0  # while standing on for one ship, a give-way duty to another from here
 KEPT_DEG = 5.0  # a course within this of another is that course kept (no action to read)

@@ -35,6 +35,7 @@ from autopilot.helm.opinion import (
     DEPARTURE,
     LAST_RESORT,
     MAY_YIELDS,
+    SIDE_TOLERANCE_RAD,
     Choice,
     Flag,
     HelmContext,
@@ -48,7 +49,6 @@ from usv_wire.scenario import StandOn as StandOnTable
 
 KEEP_COURSE_RAD = math.radians(1.0)
 KEEP_SPEED_FRACTION = 0.05
-SIDE_TOLERANCE_RAD = math.radians(2.0)
 HOLD_TOLERANCE_RAD = math.radians(2.0)
 NO_WORSE_M = 1.0  # a candidate passing her this much closer than holding on is no worse
 #: An action that leaves the two ships sailing in company (their relative speed under
