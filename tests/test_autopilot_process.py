@@ -180,7 +180,9 @@ def test_autopilot_waits_for_a_restarted_vehicle_and_takes_command_again(tmp_pat
     autopilot = start_autopilot(tmp_path, port, endpoint)
     try:
         assert plant.stop() == 0
-        autopilot.wait_until(lambda: "waiting for it" in autopilot.tail(), 30.0, "noticing")
+        # noticed within a few seconds of the link's silence (LINK_LOST_S, 3 s), its loop still
+        # running: mavutil's own reconnect, 30 retries a second apart, held it blind for 29 s
+        autopilot.wait_until(lambda: "waiting for it" in autopilot.tail(), 10.0, "noticing")
         again = tmp_path / "again"
         again.mkdir()
         argv2 = [

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import time
 from collections import Counter
 from collections.abc import Iterator
 from typing import Any
@@ -34,6 +35,11 @@ log = logging.getLogger(__name__)
 Message = Any  # pymavlink's generated message classes are untyped
 
 _READ_CHUNK = 65536
+#: A ``tcp:`` client whose peer has gone tries to connect again at most this often, one attempt
+#: per poll (mavutil's own reconnect sleeps between its retries inside ``recv``: with the 30
+#: a booting vehicle is given, a companion whose vehicle restarted was blind for 30 s, its
+#: loop stopped, and noticed the lost link only then)
+RECONNECT_EVERY_S = 1.0
 
 
 class _Sink:
@@ -77,6 +83,11 @@ class Transport:
             retries=retries,
         )
         _bind_udpout_to_loopback(self._conn)
+        if isinstance(self._conn, mavutil.mavtcp):
+            # ``retries`` is for the first connection (a peer still booting); after it, a
+            # lost peer is tried once per poll and never waited for
+            self._conn.retries = 0
+        self._reconnect_after_s = 0.0
         self.codec = new_codec(system_id, component_id)
         self._parser = new_codec(system_id, component_id)
         self.signing = signing or Signing()
@@ -155,11 +166,26 @@ class Transport:
         self.refused[reason] += 1
         return False
 
+    def _lost(self) -> bool:
+        """A ``tcp:`` client without a peer (mavutil leaves ``port`` None after a failed
+        reconnect)."""
+        return isinstance(self._conn, mavutil.mavtcp) and self._conn.port is None
+
+    def _waiting_to_reconnect(self) -> bool:
+        return self._lost() and time.monotonic() < self._reconnect_after_s
+
+    def _after_io(self) -> None:
+        if self._lost() and time.monotonic() >= self._reconnect_after_s:
+            self._reconnect_after_s = time.monotonic() + RECONNECT_EVERY_S
+
     def _read(self) -> bytes:
+        if self._waiting_to_reconnect():
+            return b""
         try:
             data = self._conn.recv(_READ_CHUNK)
         except OSError as exc:
             log.debug("%s: read failed: %s", self.url, exc)
+            self._after_io()
             return b""
         if isinstance(data, str):  # mavutil returns "" when nothing is waiting
             return b""
@@ -178,16 +204,16 @@ class Transport:
 
     def send(self, msg: Message) -> None:
         self._arm_signing()
-        try:
-            self._conn.write(msg.pack(self.codec))
-        except OSError as exc:
-            log.debug("%s: write failed: %s", self.url, exc)
+        self.send_bytes(msg.pack(self.codec))
 
     def send_bytes(self, data: bytes) -> None:
+        if self._waiting_to_reconnect():
+            return  # no peer to hear it
         try:
             self._conn.write(data)
         except OSError as exc:
             log.debug("%s: write failed: %s", self.url, exc)
+        self._after_io()
 
     def _arm_signing(self) -> None:
         """Sign what goes out with the key in force now (SETUP_SIGNING may have changed it),
