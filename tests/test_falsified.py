@@ -156,8 +156,7 @@ def judged(path: Path, out: Path) -> dict:
 
 
 #: Cases whose cause a kinematic test of ``tests/test_rule13_overtaking.py`` also holds (the
-#: waiting overtaking's partial action, the eased overtaking made again): run with ``-m slow``,
-#: to keep the default run well under ten minutes on two cores
+#: waiting overtaking's partial action, the eased overtaking made again), run with ``-m slow``
 SLOW = {
     "sample-4242-0038",
     "sample-2201-0088",
@@ -166,6 +165,16 @@ SLOW = {
     "falsify-colregs-1-0084",
     "falsify-colregs-1-0281",  # test_rule13_overtaking's overtaking already near
     "sample-2201-0050",  # test_helm's departure held, not taken in turns with the rules
+    # and, to keep the default run well under ten minutes (588 s on two cores at stop 27), the
+    # cases one of the same family stands for by default: 0413 for 0039, 0078 and 0124 (the
+    # same overtaker, the course kept for her yielding to another duty), sample-2201-0004 for
+    # sample-4242-0086 (an eased overtaking made again, also test_rule13_overtaking's tracks
+    # that wander); grid_multi2_overtaking_headon is in every scenarios table
+    "falsify-colregs-1-0039",
+    "falsify-colregs-1-0078",
+    "falsify-colregs-1-0124",
+    "sample-4242-0086",
+    "grid_multi2_overtaking_headon",
 }
 
 

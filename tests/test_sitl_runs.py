@@ -1,6 +1,6 @@
 """``usv-sitl run`` through the real processes: each basic encounter ends without collision and
-with the COLREGs-correct action (the paper's Table III beside it, once by default, the rest
-under the ``slow`` marker); the paper's scenario ends without collision; a bad scenario fails
+with the COLREGs-correct action (the paper's Table III beside it under the ``slow`` marker, and
+by default in one process); the paper's scenario ends without collision; a bad scenario fails
 fast and starts nothing."""
 
 from __future__ import annotations
@@ -14,16 +14,23 @@ import pytest
 
 from tests.conftest import CALM, REPO
 from tests.test_report import check_run_folder
+from usv_sitl import batch, scoring
+from usv_sitl.record import read
+from usv_wire.geodesy import LocalFrame
+from usv_wire.scenario import load
 
 SPEEDUP = "60"  # the basic encounters are light; the paper's scenario runs at the default
-BASELINE = pytest.mark.slow  # Table III through the processes once by default (head-on)
+BASELINE = pytest.mark.slow  # Table III through the processes
 #: The crossings through the processes under ``slow`` too (the default run must stay well
 #: under 10 minutes, and the plant now waits for an autopilot that cannot keep 60x, so each
 #: run costs more than its 15 s); both are judged in every scenario table (``benchmarks
 #: scenarios``) and on the kinematic bench (tests/test_rule15_*, tests/test_rule17_*).
 CROSSING = pytest.mark.slow
 CASES = [
-    ("head_on", "paper", "head-on"),
+    # the paper's planner through the processes under ``slow`` too: the chain is the same in
+    # every mode, and by default the planner runs Table III in one process
+    # (test_the_paper_planner_meets_table_iii_in_one_process)
+    pytest.param("head_on", "paper", "head-on", marks=BASELINE),
     ("head_on", "colregs", "head-on"),
     pytest.param("crossing_give_way", "paper", "crossing-give-way", marks=BASELINE),
     pytest.param("crossing_give_way", "colregs", "crossing-give-way", marks=CROSSING),
@@ -78,6 +85,30 @@ def test_basic_encounter(tmp_path, scenario, mode, situation):
         "report.png",
     ):
         assert (out / name).stat().st_size > 0, name
+
+
+@pytest.mark.parametrize(
+    ("scenario", "situation"),
+    [
+        ("head_on", "head-on"),
+        ("crossing_give_way", "crossing-give-way"),
+        ("overtaking", "overtaking"),
+    ],
+)
+def test_the_paper_planner_meets_table_iii_in_one_process(tmp_path, scenario, situation):
+    """The paper's planner (mode ``paper``) on Table III's three encounters, the same cores in
+    one process: no collision, and the encounter read as the table has it."""
+    out = tmp_path / "run"
+    drawn = load(REPO / "scenarios" / f"{scenario}.toml")
+    batch.run(drawn, out, "paper")
+    frame = LocalFrame(drawn.datum.lat_deg, drawn.datum.lon_deg)
+    summary = scoring.score(drawn, read(out, frame, drawn.start_unix_s))
+    (encounter,) = summary["encounters"]
+    assert summary["collisions"] == 0
+    if encounter["situation"] != "none":
+        assert encounter["situation"] == situation
+    decisions = [json.loads(x) for x in (out / "decisions.jsonl").read_text().splitlines()]
+    assert {d["mode"] for d in decisions} == {"paper"}
 
 
 def test_paper_scenario_end_to_end(tmp_path):
