@@ -147,6 +147,8 @@ class GiveWay(Quiet):
                     ctx.t_s,
                     abs(alteration),
                 )
+                if not self.speed_counts:  # her speed counts from the action on (a further
+                    m.slowest_m_s = math.inf  # action may be by speed, and is held as one)
             elif m.side != 0.0:
                 made = m.side * alteration
                 # held at the largest so far; under rule 2(b) the hold does not bind, and what
@@ -180,8 +182,8 @@ class GiveWay(Quiet):
                 else min(m.slowest_m_s, choice.speed_m_s)
             )
             planned = ctx.planned_speed_m_s
-            m.slowed = (
-                self.speed_counts and m.slowest_m_s <= self.table.speed_fraction * planned + 1e-6
+            m.slowed = (self.speed_counts or m.side != 0.0) and (
+                m.slowest_m_s <= self.table.speed_fraction * planned + 1e-6
             )
 
     def still_at_risk(self, ctx: HelmContext, e: Encounter) -> bool:
@@ -262,11 +264,14 @@ class GiveWay(Quiet):
             if side == 0.0:
                 cost = leaning_to_starboard(alteration)
         elif m.side != 0.0 and self.at_risk_again(ctx, e, m):
-            # she changed (or the passing narrowed): a further substantial action, the same way
+            # she changed (or the passing narrowed): a further substantial action, the same way,
+            # or a substantial reduction of speed (rule 8(e)) whatever the rule's own action
+            # was: 110 deg to starboard for a head-on ship that then turned the wrong way, a
+            # further 35 deg was beyond the 120 an alteration may come to, rule 14's unit
+            # vetoed every candidate, and the USV departed under rule 2(b) with her CPA 25
+            # minutes off, 155 deg to port (sample-2201-0119)
             again = m.side * s.alteration_rad(ctx.motion.course_rad)
-            enough = again >= minimum - 1e-6
-            if self.speed_counts:
-                enough |= slow & (again >= -SIDE_TOLERANCE_RAD)
+            enough = (again >= minimum - 1e-6) | (slow & (again >= -SIDE_TOLERANCE_RAD))
             veto |= ~enough
             why.append("at risk again: a further substantial action")
         elif m.side != 0.0:
