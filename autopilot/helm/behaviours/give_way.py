@@ -72,8 +72,9 @@ class Stage(enum.Enum):
 class Manoeuvre:
     """What the own ship has done about one ship: ``side`` (+1 starboard, -1 port, 0 no
     alteration yet), when it became substantial, the alteration to that side held (rad: the
-    largest so far, or the one last eased to), the lowest speed chosen, and whether that was
-    a speed action (``slowed``)."""
+    largest so far, or the one last eased to), the lowest speed chosen (where the rule's own
+    action is of course alone, head-on, from that action on), and whether that was a speed
+    action (``slowed``: the action, or a further one made by speed)."""
 
     side: float = 0.0
     made_s: float | None = None
