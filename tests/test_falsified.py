@@ -117,6 +117,15 @@ From the samples of stop 27 (2026-12-24, standard 16):
   turns with the rules' side every 0.3 s (5 and 255 deg): rule 15 twice. Under rule 2(b) each
   rule a candidate breaks now costs 90 deg of the path's cost, and a departure to the other
   side is the course held from there (``test_helm``'s departure held, not taken in turns).
+
+From the falsifier of stop 28 (2026-12-24, standard 16; ``--budget 500 --seed 1`` on 6778442,
+its one near miss):
+
+* ``falsify-colregs-1-0080``: keeping clear of a ship at anchor on the path, with a quarter of
+  the AIS reports lost, two of her 3-minute reports in a row went missing; her track was
+  deleted after 400 s of silence, the encounter ended as if she were past, and the way back to
+  the path passed her 104 m off (rule 8(d) by -396 m). A track last reported at 3 kn or less
+  is kept for 900 s of silence (``test_tracking``'s ship at anchor).
 """
 
 from __future__ import annotations

@@ -28,7 +28,7 @@ from autopilot.tracking.filters import (
     markov,
     mode_generator,
 )
-from autopilot.tracking.tracker import SILENCE_S, Tracker
+from autopilot.tracking.tracker import SILENCE_S, SLOW_SILENCE_S, Tracker
 from sitl_plant.world import World
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import load
@@ -154,7 +154,14 @@ def test_silent_tracks_are_deleted_but_a_ship_at_anchor_is_kept():
         tracker.step(180.0 * k - 1.0)
         tracker.update(8, Measurement(180.0 * k, 100.0, 100.0, 0.0, None, None))
     assert 8 in tracker.tracks and 9 not in tracker.tracks
+    # two of her 3-minute reports lost (a quarter of them lost, as a falsified run drew): kept;
+    # dropped at 400 s, the encounter with a ship at anchor 1.2 km ahead ended as if she were
+    # past, and the way back passed her 104 m off (falsify-colregs-1-0080)
     tracker.step(180.0 * 7 + SILENCE_S + 1.0)
+    assert 8 in tracker.tracks
+    tracker.step(180.0 * 7 + 3 * 180.0 + 1.0)
+    assert 8 in tracker.tracks
+    tracker.step(180.0 * 7 + SLOW_SILENCE_S + 1.0)  # four lost in a row
     assert not tracker.tracks
 
 

@@ -18,8 +18,12 @@ moves all tracks to the tick's time and deletes the silent ones. Time comes from
   over ``MAX_SPEED_M_S`` from the last accepted report, or lies further from the prediction than
   ``100 m + 4 sigma + a_max dt^2 / 2``. Three gated reports in a row that agree with each other
   mean the ship really is there: the track is started again from them (``reinitiated``).
-* Deletion: no report for ``SILENCE_S`` = 400 s. A ship at anchor reports every 3 min, so one
-  lost report must not drop it: twice the 180 s interval, plus margin.
+* Deletion: no report for ``SILENCE_S`` = 400 s; for a ship last reported at 3 kn or less
+  (at anchor, moored or slow: a Class A or B station then reports every 3 min), for
+  ``SLOW_SILENCE_S`` = 900 s, four reports lost in a row. With 400 s for her too, two lost
+  reports (a quarter of them lost, as a falsified run drew) dropped a ship at anchor 1.2 km
+  ahead, the encounter with her ended as if she were past, and the way back to the path
+  passed her 104 m off (falsify-colregs-1-0080).
 """
 
 from __future__ import annotations
@@ -44,6 +48,8 @@ from autopilot.tracking.filters import (
 log = logging.getLogger(__name__)
 
 SILENCE_S = 400.0
+SLOW_SILENCE_S = 900.0
+SLOW_M_S = 3.0 * 1852.0 / 3600.0  # 3 kn: a Class A station at anchor or slower reports every 3 min
 MAX_SPEED_M_S = 30.0  # 58 kn: faster than any ship in the scenarios, slower than a spoofed jump
 MAX_ACCEL_M_S2 = 0.1
 REINITIATE_AFTER = 3
@@ -58,6 +64,8 @@ class Track:
     last_report_s: float
     last_report_ne: tuple[float, float]
     reports: int = 1
+    #: the speed over ground her last report gave (None: not given)
+    reported_sog_m_s: float | None = None
     gated: list[Measurement] = field(default_factory=list)
     _estimate: tuple[float, Estimate] | None = field(default=None, repr=False)
 
@@ -80,6 +88,11 @@ class Track:
     def age_s(self, t_s: float) -> float:
         return t_s - self.last_report_s
 
+    def silent(self, t_s: float) -> bool:
+        """Silent for longer than her reports' interval allows for lost ones."""
+        slow = self.reported_sog_m_s is not None and self.reported_sog_m_s <= SLOW_M_S
+        return self.age_s(t_s) > (SLOW_SILENCE_S if slow else SILENCE_S)
+
 
 class Tracker:
     def __init__(self, own_mmsi: int, kind: str = "imm", noise: Noise | None = None) -> None:
@@ -93,7 +106,7 @@ class Tracker:
 
     def initiate(self, mmsi: int, m: Measurement) -> Track:
         f = make_filter(self.kind, m, self.noise)
-        track = Track(mmsi, f, m.t_s, m.t_s, (m.north_m, m.east_m))
+        track = Track(mmsi, f, m.t_s, m.t_s, (m.north_m, m.east_m), reported_sog_m_s=m.sog_m_s)
         self.tracks[mmsi] = track
         self.counters["initiated"] += 1
         return track
@@ -132,6 +145,7 @@ class Tracker:
         track._estimate = None
         track.last_report_s = m.t_s
         track.last_report_ne = (m.north_m, m.east_m)
+        track.reported_sog_m_s = m.sog_m_s
         track.reports += 1
         self.counters["updated"] += 1
         return "updated"
@@ -188,7 +202,7 @@ class Tracker:
             track.predict_to(t_s)
 
     def delete_silent(self, t_s: float) -> list[int]:
-        gone = [mmsi for mmsi, tr in self.tracks.items() if tr.age_s(t_s) > SILENCE_S]
+        gone = [mmsi for mmsi, tr in self.tracks.items() if tr.silent(t_s)]
         for mmsi in gone:
             del self.tracks[mmsi]
             self.counters["deleted"] += 1
