@@ -18,12 +18,14 @@ moves all tracks to the tick's time and deletes the silent ones. Time comes from
   over ``MAX_SPEED_M_S`` from the last accepted report, or lies further from the prediction than
   ``100 m + 4 sigma + a_max dt^2 / 2``. Three gated reports in a row that agree with each other
   mean the ship really is there: the track is started again from them (``reinitiated``).
-* Deletion: no report for ``SILENCE_S`` = 400 s; for a ship last reported at 3 kn or less
-  (at anchor, moored or slow: a Class A or B station then reports every 3 min), for
-  ``SLOW_SILENCE_S`` = 900 s, four reports lost in a row. With 400 s for her too, two lost
-  reports (a quarter of them lost, as a falsified run drew) dropped a ship at anchor 1.2 km
-  ahead, the encounter with her ended as if she were past, and the way back to the path
-  passed her 104 m off (falsify-colregs-1-0080).
+* Deletion: no report for ``SILENCE_S`` = 400 s; for a ship last reported at 3 kn or less, for
+  ``SLOW_SILENCE_S`` = 900 s: at anchor or moored a Class A station reports every 3 min, and so
+  does a Class B one at 2 kn or less (900 s is four such reports lost in a row), and a track
+  that slow moves little while it waits (the report's SOG is what the tracker has; a slow
+  Class A ship under way, every 10 s, is kept longer than she needs). With 400 s for her too,
+  two lost reports (a quarter of them lost, as a falsified run drew) dropped a ship at anchor
+  1.2 km ahead, the encounter with her ended as if she were past, and the way back to the
+  path passed her 104 m off (falsify-colregs-1-0080).
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ log = logging.getLogger(__name__)
 
 SILENCE_S = 400.0
 SLOW_SILENCE_S = 900.0
-SLOW_M_S = 3.0 * 1852.0 / 3600.0  # 3 kn: a Class A station at anchor or slower reports every 3 min
+SLOW_M_S = 3.0 * 1852.0 / 3600.0  # 3 kn (Table I's bound for a Class A station at anchor)
 MAX_SPEED_M_S = 30.0  # 58 kn: faster than any ship in the scenarios, slower than a spoofed jump
 MAX_ACCEL_M_S2 = 0.1
 REINITIATE_AFTER = 3
