@@ -334,6 +334,40 @@ def test_in_the_band_above_the_safe_distance_only_her_clear_closing_asks(
     assert_made_again(e, margin)
 
 
+@pytest.mark.parametrize(
+    ("lateral_m", "her_turn_deg", "answer_s", "margin"),
+    [
+        (100.0, 25.0, 450, None),  # her 25 deg towards closes ~990 m to 692: answered at 50 s
+        (100.0, 25.0, 700, -2.0),  # the same, "answered" five minutes on: her own
+        (100.0, 15.0, 450, -2.0),  # 15 deg towards (~990 m to 813): no manoeuvre to answer
+        (100.0, -25.0, 450, -2.0),  # 25 deg away: the passing opens
+        (-300.0, 25.0, 450, -2.0),  # 25 deg towards leaves ~1,090 m: a wide berth still
+    ],
+    ids=["answered", "answered-late", "small-turn", "turn-away", "leaves-wide"],
+)
+def test_her_manoeuvre_towards_an_overtaker_that_eased_is_answered_not_taken_back(
+    tmp_path, lateral_m, her_turn_deg, answer_s, margin
+):
+    """The examiner's ruling for standard 17 (2026-12-24): the USV (5 m/s on 000) overtakes a
+    ship 2 km ahead and 100 m to starboard (2 m/s on 000), altering 40 deg at t = 20 s and
+    easing to 005 at 300 s, clear of her for good; at 400 s she turns 25 deg towards the side
+    it passes on, and at 450 s the USV alters to 017 and holds it. By 1 Hz dead reckoning at
+    t = 430 s (her new motion read 30 s on) the USV is at (1820, 957) making (4.98, 0.44), she
+    at (2854, 125) making (1.81, 0.85): the passing on 005 is |r x v| / |v| = 2210 / 3.19 =
+    692 m, beyond the 625 m band of her actions that ask something new, from about 1,000 m
+    before her turn. A 20 deg or larger manoeuvre of hers that closes the passing by 100 m or
+    15 % and leaves it within two safe distances asks for another look, and the USV's answer,
+    begun within 3 minutes of her swing, is a new action, not the first taken back and made
+    again. The others are the reversal's own (40, 5, 17 deg: 12 made again, 2 beyond the 10
+    allowed): an "answer" five minutes on, a 15 deg turn of hers, a turn away, and 25 deg
+    towards from 300 m to port of the USV's path (1,390 m closed to 1,090, beyond 1,000)."""
+    course = steps(0.0, (20, 40.0), (300, 5.0), (answer_s, 17.0))
+    her = Ship(TARGET, (2000.0, lateral_m), steps(0.0, (400, her_turn_deg)), steps(2.0))
+    e = the_one(verdict_of(tmp_path, [own(course), her], seconds=1500, waypoints=LONG))
+    assert e.situation == "overtaking", e.verdict()
+    assert_made_again(e, margin)
+
+
 def test_an_ease_still_going_on_at_her_action_is_read_whole_before_it():
     """Standard 14, the reviewer's case, on the alteration itself (1 sample a second): held at
     40 deg, eased at 1 deg/s to 10 from sample 10 to 40, held, and made again to 45 at sample 60,

@@ -11,6 +11,8 @@ import numpy as np
 
 from usv_sitl.judge.context import Context
 from usv_sitl.judge.geometry import closest_approach, distance_after, to_body, wrap180
+from usv_sitl.judge.manoeuvre import ACTION_DEG
+from usv_sitl.judge.signals import Track
 from usv_sitl.judge.situation import KN, Situation, would_pass_m
 from usv_sitl.judge.steered import STEADY_DEG as HEAD_STEADY_DEG
 from usv_sitl.judge.temporal import always, samples, window
@@ -201,6 +203,19 @@ ANSWER_S = 10.0
 #: An alteration still changing by more than this per sample is one manoeuvre (a swing, or an
 #: ease, begun before her action is not split by it)
 GROWING_DEG = 0.05
+#: A manoeuvre of hers (her course, a minute on, this far from the one she steered before, or
+#: her speed this fraction from it) ...
+HER_TURN_DEG = 20.0
+HER_SPEED_FRACTION = 0.3
+HER_MANOEUVRE_S = 60.0
+#: ... that closes the passing on the own ship's motion by more than the larger of these (or
+#: takes it to her other side), leaving it within ``NEAR_SAFES`` safe distances, asks for
+#: another look, and an answer begun within ``ANSWERED_WITHIN_S`` of her swing answers her
+#: (the examiner's ruling for standard 17, see :func:`manoeuvred`)
+CLOSES_AT_LEAST_M = 100.0
+CLOSES_FRACTION = 0.15
+NEAR_SAFES = 2.0
+ANSWERED_WITHIN_S = 180.0
 
 
 def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
@@ -220,6 +235,7 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
     since = her.steered.since
     n = len(pair)
     later, answer = samples(pair.t_s, HER_NEW_MOTION_S), samples(pair.t_s, ANSWER_S)
+    minute, within = samples(pair.t_s, HER_MANOEUVRE_S), samples(pair.t_s, ANSWERED_WITHIN_S)
     safe = pair.safe_distance_m(judge)
     own_vn, own_ve = own.velocity
     her_vn, her_ve = her.velocity
@@ -236,14 +252,56 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
         _, now = closest_approach(rn, re, np.array([after[0]]), np.array([after[1]]))
         side_was = np.sign(rn[0] * before[1] - re[0] * before[0])
         side_now = np.sign(rn[0] * after[1] - re[0] * after[0])
-        if asks(float(was[0]), float(now[0]), side_now != side_was, float(safe[i])):
-            # her head read at most the time her new motion is read before her track showed
-            # it (a swing of 0.02 deg/s had left the steady band 150 s before)
-            swung = max(head_swung(her.heading_deg, int(since[i]), i), i - later)
-            cut = swung + answer - start
-            if 0 < cut < stop - start:
-                out.append(cut)
+        other_side = bool(side_now != side_was)
+        # her head read at most the time her new motion is read before her track showed it (a
+        # swing of 0.02 deg/s had left the steady band 150 s before)
+        swung = max(head_swung(her.heading_deg, int(since[i]), i), i - later)
+        asked = asks(float(was[0]), float(now[0]), other_side, float(safe[i]))
+        if not asked and manoeuvred(her, i, min(i + minute, n - 1)):
+            asked = closes_near(float(was[0]), float(now[0]), other_side, float(safe[i]))
+            asked &= answered_from(ctx.manoeuvre.alteration_deg, swung, min(swung + within, n))
+        cut = swung + answer - start
+        if asked and 0 < cut < stop - start:
+            out.append(cut)
     return sorted(set(out))
+
+
+def manoeuvred(her: Track, before: int, after: int) -> bool:
+    """Did she manoeuvre (not yaw): her motion at ``after`` (``HER_MANOEUVRE_S`` on) at least
+    ``HER_TURN_DEG`` off the one she steered before (``before``), or her speed
+    ``HER_SPEED_FRACTION`` off it?
+
+    The examiner's ruling for standard 17 (2026-12-24): a USV overtaking a slow ship eased its
+    40 deg back to 5 once clear of her for good (875 m); she then turned 35 deg towards the
+    side it was passing on (to 682 m, beyond the band of :func:`asks`), and the USV, whose AIS
+    picture of her after the turn said 525-600 m, altered 10 deg more some 50 s later and held
+    it. "A fresh answer to a situation the other ship created, not a taking-back": a stand-on
+    ship swinging 35 deg towards one is a change a seaman must look at again, however the
+    passing comes out on true positions. Her yaws, a speed change of a few per cent and the
+    own ship's own ease still ask nothing (:func:`asks`)."""
+    vn0, ve0 = her.steered.vn_m_s[before], her.steered.ve_m_s[before]
+    vn1, ve1 = her.velocity[0][after], her.velocity[1][after]
+    v0, v1 = float(np.hypot(vn0, ve0)), float(np.hypot(vn1, ve1))
+    if min(v0, v1) < 0.1:  # getting under way, or stopping: a change of all her speed
+        return abs(v1 - v0) >= HER_SPEED_FRACTION * max(v0, v1, 0.1)
+    turned = abs(wrap180(np.degrees(np.arctan2(ve1, vn1) - np.arctan2(ve0, vn0))))
+    return bool(turned >= HER_TURN_DEG or abs(v1 - v0) >= HER_SPEED_FRACTION * v0)
+
+
+def closes_near(was_m: float, now_m: float, other_side: bool, safe_m: float) -> bool:
+    """Her manoeuvre closes the passing clearly (by ``CLOSES_AT_LEAST_M`` or
+    ``CLOSES_FRACTION`` of it, whichever is more), or takes it to her other side, and leaves
+    it within ``NEAR_SAFES`` of the safe distance (a turn that leaves a wide berth licenses no
+    manoeuvring)."""
+    closes = other_side or now_m < was_m - max(CLOSES_AT_LEAST_M, CLOSES_FRACTION * was_m)
+    return closes and now_m < NEAR_SAFES * safe_m
+
+
+def answered_from(alteration_deg: np.ndarray, swung: int, until: int) -> bool:
+    """Did the own ship's alteration change (by more than ``ACTION_DEG``) between her swing at
+    ``swung`` and ``until``: an answer begun in time? One made long after is her own."""
+    span = alteration_deg[swung:until]
+    return bool(span.size and np.max(np.abs(span - span[0])) > ACTION_DEG)
 
 
 def asks(was_m: float, now_m: float, other_side: bool, safe_m: float) -> bool:

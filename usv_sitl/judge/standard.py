@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, stee
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "16 (2026-12-24)"
+VERSION = "17 (2026-12-24)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -217,6 +217,30 @@ FIXED: tuple[Fixed, ...] = (
         "began to swing (or her speed to change) or later: the least time to see her act "
         "and put the helm over (her head read at most 30 s before her track); one still "
         "changing then is read whole before it",
+    ),
+    Fixed(
+        "her manoeuvre",
+        giveway.HER_TURN_DEG,
+        "deg",
+        "a manoeuvre of hers (her course a minute on this far from the one she steered, or "
+        f"her speed {giveway.HER_SPEED_FRACTION:.0%} from it: no yaw) also asks for another "
+        "look (the examiner's ruling for standard 17: a stand-on ship swinging 35 deg towards "
+        "the USV overtaking her) ...",
+    ),
+    Fixed(
+        "her manoeuvre closes the passing",
+        giveway.CLOSES_AT_LEAST_M,
+        "m",
+        f"... when it closes the passing by more than this or {giveway.CLOSES_FRACTION:.0%} "
+        "of it (or takes it to her other side), leaving it within "
+        f"{giveway.NEAR_SAFES:.0f} safe distances ...",
+    ),
+    Fixed(
+        "her manoeuvre answered",
+        giveway.ANSWERED_WITHIN_S,
+        "s",
+        "... and the own ship's answer (a change of her alteration beyond the 5 deg of an "
+        "action) begins within this of her swing: one made long after is her own",
     ),
     Fixed(
         "settled course look-back",
