@@ -126,6 +126,24 @@ its one near miss):
   deleted after 400 s of silence, the encounter ended as if she were past, and the way back to
   the path passed her 104 m off (rule 8(d) by -396 m). A track last reported at 3 kn or less
   is kept for 900 s of silence (``test_tracking``'s ship at anchor).
+
+From the samples of stop 29 (2026-12-24, standard 16):
+
+* ``sample-4242-0186``: standing on for a ship crossing from port and for an overtaker, neither
+  giving way: when the overtaker was evidently not acting, every turn to starboard brought her
+  closer than holding on and every turn to port was one towards the ship from port (17(c)),
+  and holding on was itself vetoed, as passing the ship from port inside the extremis
+  distance "worse than holding on"; no course was left and the USV turned 85 deg to port under
+  rule 2(b). Holding on is never worse than holding on (``test_rule17_stand_on``'s two ships
+  that will not give way): she holds on, and acts for the ship from port when her time comes.
+* ``falsify-colregs-1-0461`` (the falsifier of stop 28, kept for what it caught): stand-on for
+  an overtaker that gives way late, with a ship crossing from starboard that stops and one
+  from port that turns; exempting holding on from the extremis floor also while acting for a
+  ship (the first form of the change above) held the USV on 065 towards the overtaker, who had
+  turned the same way to give way, 145 s off her CPA: 62 m, a near miss (235 m before). The
+  exemption holds only while she is kept for. Neither lawful (17(a)(ii) "not making it worse",
+  15, 8(b)) nor arriving yet: both expected failures; ``test_a_falsified_case_keeps_clear``
+  holds its passing.
 """
 
 from __future__ import annotations
@@ -149,12 +167,13 @@ CASES = [
 #: change that makes one arrive has to say so here.
 NOT_ARRIVING = {
     "falsify-colregs-1-0039",
+    "falsify-colregs-1-0461",
     "falsify-colregs-1-0413",
     "falsify-colregs-1-0481",
     "sample-4242-0181",
 }
 #: The cases not lawful yet (see above), each an expected failure, strict
-NOT_LAWFUL = {"falsify-colregs-1-0084"}
+NOT_LAWFUL = {"falsify-colregs-1-0084", "falsify-colregs-1-0461"}
 
 
 def judged(path: Path, out: Path) -> dict:
@@ -174,6 +193,7 @@ SLOW = {
     "falsify-colregs-1-0084",
     "falsify-colregs-1-0281",  # test_rule13_overtaking's overtaking already near
     "sample-2201-0050",  # test_helm's departure held, not taken in turns with the rules
+    "sample-4242-0186",  # test_rule17_stand_on's holding on for two ships
     # and, to keep the default run well under ten minutes (588 s on two cores at stop 27), the
     # cases one of the same family stands for by default: 0413 for 0039, 0078 and 0124 (the
     # same overtaker, the course kept for her yielding to another duty), sample-2201-0004 for
@@ -206,6 +226,12 @@ def test_a_falsified_case_stays_lawful(case, request):
     assert summary["collisions"] == 0 and summary["near_misses"] == 0
     assert summary["violations"] == 0, [e["verdict"] for e in summary["encounters"]]
     assert summary["departures"] == 0
+
+
+def test_a_falsified_case_keeps_clear(case):
+    """No collision and no pass under the near-miss distance, lawful yet or not."""
+    _, summary = case
+    assert summary["collisions"] == 0 and summary["near_misses"] == 0, summary["min_separation_m"]
 
 
 def test_a_falsified_case_arrives(case, request):

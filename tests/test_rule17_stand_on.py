@@ -159,3 +159,29 @@ def test_a_stand_on_action_for_a_ship_dead_astern_is_to_starboard():
     acted = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
     assert acted is not None, [c.reason for _, c in run.commands[::40]]
     assert turned(acted[1]) > 0.0, acted[1].reason
+
+
+def test_holding_on_for_two_ships_is_never_vetoed_as_worse_than_holding_on():
+    """A ship from port (course 028, 5.8 m/s, 3.2 km off on a bearing of 262) and a ship
+    overtaking (course 008, 7.6 m/s, 2.8 km off on 194) that pass the USV, 5 m/s on 000, 40 m
+    and 430 m off, neither giving way. At t = 741 s the overtaker, her CPA two minutes off,
+    is evidently not acting: rule 17(a)(ii) lets the USV act for her, but every turn to
+    starboard brings her closer than holding on and every turn to port is one towards the
+    ship from port (17(c)), so the action the rules only allow yields and the USV holds on.
+    Holding on passes the ship from port inside 200 m six minutes later; that is for rules
+    17(a)(ii) and (b) to mend when their time comes, not a reason to count holding on as
+    worse than holding on. The helm before did, found no lawful course, and turned 80 deg to
+    port under rule 2(b), passing the ship from port 263 m off (sample-4242-0186: 85 deg to
+    port under rule 2(b), 449 m off)."""
+    port = Ship(1, -459.0, -3147.0, const(27.7), const(5.83))
+    overtaker = Ship(2, -2671.0, -681.0, const(8.3), const(7.65))
+    run = simulate([port, overtaker], 1300)
+    assert not any("rule 2(b)" in c.reason for _, c in run.commands)
+    for t, c in run.commands:
+        if c.behaviour.startswith("stand-on"):  # never to port for her (17(c))
+            assert turned(c) >= -2.0, (t, turned(c), c.reason)
+    (t_act, _) = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
+    held = [c for t, c in run.commands if t_act <= t < t_act + 120.0]
+    assert all(abs(turned(c)) < 1.0 and c.speed_m_s == 5.0 for c in held)
+    assert run.min_separation(1) >= 300.0
+    assert run.min_separation(2) >= 400.0

@@ -249,7 +249,7 @@ class StandOn(Quiet):
             )
         ]
         out.append(self._yield_apparent(ctx, e, st))
-        worse = self._not_worse(ctx, e, st, CONFLICTING_DUTIES)
+        worse = self._not_worse(ctx, e, st, CONFLICTING_DUTIES, keeping=True)
         if worse is not None:
             out.append(worse)
         if e.situation is Situation.CROSSING_STAND_ON:
@@ -291,7 +291,7 @@ class StandOn(Quiet):
         )
 
     def _not_worse(
-        self, ctx: HelmContext, e: Encounter, st: Stand, applies_from: int
+        self, ctx: HelmContext, e: Encounter, st: Stand, applies_from: int, keeping: bool = False
     ) -> Opinion | None:
         """No candidate brings her closer than holding on would (nor inside her safe distance
         where holding on would not): what the stand-on vessel owes the ship keeping out of her
@@ -299,17 +299,27 @@ class StandOn(Quiet):
         closer than ``extremis_dcpa_m``, the passing at which she must be acted for whatever
         she does (held to no worse than holding on, 122 m, a USV turned for a head-on ship
         towards an overtaker coming up close aboard, who then stopped: 86 m; the falsifier
-        found eight such near misses)."""
+        found eight such near misses). While she is still kept for (``keeping``: she is the one
+        to act, and rule 17(a)(i) asks the own ship to hold on), holding on itself is never
+        worse than holding on: it passes her inside the extremis distance only for rules
+        17(a)(ii) and (b) to mend when their time comes (vetoed too, it left a USV standing on
+        for a ship from port and an overtaker no lawful course, and she turned 85 deg to port
+        under rule 2(b): sample-4242-0186). Once acting for her, the floor binds every course
+        (held on at 65 deg towards an overtaker who had turned the same way to give way, 145 s
+        off her CPA, the USV passed her 62 m off: falsify-colregs-1-0461)."""
         kept = ctx.space.index_of(st.reference_rad, st.reference_speed_m_s)
         if kept is None:
             return None
         passing = ctx.predictions[e.mmsi].risk_passing_m
         floor = max(float(passing[kept]), self.table.extremis_dcpa_m)
         owed = min(ctx.contacts[e.mmsi].safe_m, floor)
+        worse = passing < owed - NO_WORSE_M
+        if keeping:
+            worse[kept] = False
         return Opinion(
             f"not worse {e.mmsi}",
             "17(a)(ii)",
-            veto=passing < owed - NO_WORSE_M,
+            veto=worse,
             relax=LAST_RESORT,
             applies_from=applies_from,
             why=f"leave {e.mmsi} no worse off than holding on ({owed:.0f} m)",
