@@ -10,7 +10,13 @@ import itertools
 import numpy as np
 
 from usv_sitl.judge.context import Context
-from usv_sitl.judge.geometry import closest_approach, distance_after, to_body, wrap180
+from usv_sitl.judge.geometry import (
+    bearing_deg,
+    closest_approach,
+    distance_after,
+    to_body,
+    wrap180,
+)
 from usv_sitl.judge.manoeuvre import ACTION_DEG
 from usv_sitl.judge.signals import Track
 from usv_sitl.judge.situation import KN, Situation, would_pass_m
@@ -284,7 +290,7 @@ def manoeuvred(her: Track, before: int, after: int) -> bool:
     v0, v1 = float(np.hypot(vn0, ve0)), float(np.hypot(vn1, ve1))
     if min(v0, v1) < 0.1:  # getting under way, or stopping: a change of all her speed
         return abs(v1 - v0) >= HER_SPEED_FRACTION * max(v0, v1, 0.1)
-    turned = abs(wrap180(np.degrees(np.arctan2(ve1, vn1) - np.arctan2(ve0, vn0))))
+    turned = abs(wrap180(bearing_deg(vn1, ve1) - bearing_deg(vn0, ve0)))
     return bool(turned >= HER_TURN_DEG or abs(v1 - v0) >= HER_SPEED_FRACTION * v0)
 
 
