@@ -368,6 +368,35 @@ def test_her_manoeuvre_towards_an_overtaker_that_eased_is_answered_not_taken_bac
     assert_made_again(e, margin)
 
 
+@pytest.mark.parametrize(
+    ("her_turn_deg", "answer_s", "margin"),
+    [(25.0, 450, None), (-25.0, 450, -2.0), (25.0, 620, -2.0)],
+    ids=["answered", "she-turned-away", "answered-late"],
+)
+def test_an_answer_to_one_ship_s_manoeuvre_takes_nothing_back_for_another(
+    tmp_path, her_turn_deg, answer_s, margin
+):
+    """Standard 18: the USV (5 m/s on 000) overtakes two ships on 000 at 2 m/s, one 2 km ahead
+    and 100 m to starboard (as in the case above), one 1.7 km ahead and 100 m to port, with one
+    alteration: 40 deg at t = 20 s, eased to 005 at 300 s. At 400 s the first turns 25 deg
+    towards the side the USV passes her on (the passing on 005 closes from about 1,000 m to
+    692, which asks for another look in her own encounter), and at 450 s the USV alters to 017
+    for her and holds it. The second ship, which held on, is then 1.3 km off on the USV's port
+    bow (at t = 450 s the USV is at (1819, 965), she at (2600, -100)), not yet past and clear:
+    read alone, her encounter shows 40, 5 and 17 deg, 12 taken back and made again, 2 beyond
+    the 10 allowed. The 17 answers the other ship, a new situation for every ship in hand. Not
+    so where the first ship turned away (her turn asked nothing) or the "answer" came at
+    620 s, over 3 minutes after her swing (the USV's own). Cf. sample-2201-0106."""
+    course = steps(0.0, (20, 40.0), (300, 5.0), (answer_s, 17.0))
+    turner = Ship(TARGET, (2000.0, 100.0), steps(0.0, (400, her_turn_deg)), steps(2.0))
+    holder = Ship(SECOND, (1700.0, -100.0), steps(0.0), steps(2.0))
+    verdict = verdict_of(tmp_path, [own(course), turner, holder], seconds=1500, waypoints=LONG)
+    (e,) = [x for x in verdict.own if x.other_mmsi == SECOND]
+    assert e.situation == "overtaking", e.verdict()
+    assert e.clear_t_s is None or e.clear_t_s > answer_s + 60, e.verdict()
+    assert_made_again(e, margin)
+
+
 def test_an_ease_still_going_on_at_her_action_is_read_whole_before_it():
     """Standard 14, the reviewer's case, on the alteration itself (1 sample a second): held at
     40 deg, eased at 1 deg/s to 10 from sample 10 to 40, held, and made again to 45 at sample 60,

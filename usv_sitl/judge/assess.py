@@ -31,10 +31,12 @@ READINGS = {
 }
 
 
-def judge_reading(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter, Context]:
+def judge_reading(
+    pair: Pair, episode: Episode, judge: Judge, elsewhere: tuple[float, ...] = ()
+) -> tuple[Encounter, Context]:
     s = episode.situation
     manoeuvre = analyse(pair, episode, judge, settle=s.role is not Role.STAND_ON)
-    ctx = Context(pair, episode, manoeuvre, judge)
+    ctx = Context(pair, episode, manoeuvre, judge, answered_elsewhere_s=elsewhere)
     own_making = episode.maker is Maker.SUBJECT
     if s.role is Role.STAND_ON:
         # no standing on into a risk of her own making: passing at the safe distance is hers
@@ -83,22 +85,44 @@ def _not_hers(ctx: Context, checks: list) -> list[Departure]:
     ]
 
 
-def judge_episode(pair: Pair, episode: Episode, judge: Judge) -> tuple[Encounter, Context]:
+def judge_episode(
+    pair: Pair, episode: Episode, judge: Judge, elsewhere: tuple[float, ...] = ()
+) -> tuple[Encounter, Context]:
     """The plain reading of the situation, unless another the rules allow in doubt finds the
-    conduct lawful (no violation at all) where the plain one does not."""
-    plain = judge_reading(pair, episode, judge)
+    conduct lawful (no violation at all) where the plain one does not. ``elsewhere``: when
+    other ships' actions that asked something of the own ship were answered
+    (``Context.answered_elsewhere_s``)."""
+    plain = judge_reading(pair, episode, judge, elsewhere)
     if plain[0].compliant:
         return plain
     for situation in episode.readings[1:]:
-        other = judge_reading(pair, episode.read_as(situation), judge)
+        other = judge_reading(pair, episode.read_as(situation), judge, elsewhere)
         if other[0].compliant:
             other[0].reading = READINGS.get(situation, "")
             return other
     return plain
 
 
-def conduct(pair: Pair, judge: Judge) -> list[tuple[Encounter, Context]]:
-    return [judge_episode(pair, e, judge) for e in episodes(pair, judge)]
+def conduct(
+    pair: Pair, judge: Judge, elsewhere: tuple[float, ...] = ()
+) -> list[tuple[Encounter, Context]]:
+    return [judge_episode(pair, e, judge, elsewhere) for e in episodes(pair, judge)]
+
+
+def conduct_in_company(pairs: dict[int, Pair], judge: Judge) -> list[tuple[Encounter, Context]]:
+    """The own ship's conduct towards each ship, each read knowing when the others' actions
+    asked something new of her and she answered them (``giveway.answered_actions``): an
+    alteration made again for one ship is no alteration taken back for another."""
+    judged = {m: conduct(p, judge) for m, p in pairs.items()}
+    answered = {
+        m: [t for _, ctx in episodes_of for t in giveway.answered_actions(ctx)]
+        for m, episodes_of in judged.items()
+    }
+    for m, p in pairs.items():
+        elsewhere = tuple(sorted(t for k, ts in answered.items() if k != m for t in ts))
+        if elsewhere:
+            judged[m] = conduct(p, judge, elsewhere)
+    return [x for m in pairs for x in judged[m]]
 
 
 @dataclass
@@ -155,7 +179,7 @@ def assess(scenario: Scenario, rec: Record, own_mmsi: int | None = None) -> RunV
     subject = rec.own_mmsi if own_mmsi is None else own_mmsi
     own: Track = series[subject]
     pairs = {m: Pair.of(own, t) for m, t in series.items() if m != subject}
-    judged = [x for p in pairs.values() for x in conduct(p, judge)]
+    judged = conduct_in_company(pairs, judge)
     others = [e for p in pairs.values() for e, _ in conduct(p.mirrored(), judge)]
     give_way_first(judged, actions_first(judged, judge), pairs, judge)
     own_conduct = [e for e, _ in judged]

@@ -22,6 +22,10 @@ class Context:
     episode: Episode
     manoeuvre: Manoeuvre
     judge: Judge
+    #: When other ships in hand manoeuvred in a way that asked something new of the own ship in
+    #: their own encounter, and the own ship began to answer (``giveway.answered_actions``): a
+    #: new situation for every ship in hand, not only for the one that made it
+    answered_elsewhere_s: tuple[float, ...] = ()
 
     @property
     def t(self) -> np.ndarray:

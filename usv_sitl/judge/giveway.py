@@ -272,6 +272,25 @@ def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
     return sorted(set(out))
 
 
+def answered_actions(ctx: Context) -> list[float]:
+    """When, in this episode, an answer to an action of hers may begin (:func:`her_actions`)
+    and the own ship did begin one within ``ANSWERED_WITHIN_S``: the times that cut the 8(b)
+    reading of every other ship in hand (standard 18). The USV overtaking two ships eased its
+    alteration once both would pass clear; one of them turned towards it and it altered 10 deg
+    more for her: for the ship that held on, that was no alteration taken back and made again
+    but an answer to a situation the other ship created (sample-2201-0106). Unanswered, her
+    action cuts nothing elsewhere: a rise long after it is the own ship's own."""
+    e, t = ctx.episode, ctx.pair.t_s
+    within = samples(t, ANSWERED_WITHIN_S)
+    alteration = ctx.manoeuvre.alteration_deg
+    out = []
+    for cut in her_actions(ctx, e.start, e.end + 1):
+        i = e.start + cut
+        if answered_from(alteration, i, min(i + within, len(t))):
+            out.append(float(t[i]))
+    return out
+
+
 def manoeuvred(her: Track, before: int, after: int) -> bool:
     """Did she manoeuvre (not yaw): her motion at ``after`` (``HER_MANOEUVRE_S`` on) at least
     ``HER_TURN_DEG`` off the one she steered before (``before``), or her speed
@@ -368,14 +387,17 @@ def not_taken_back(ctx: Context) -> Check | None:
     """Rule 8(b): an alteration taken back and made again before the other is past and clear
     (by more than ``hold_tolerance_deg`` of course or ``SPEED_RETURN_FRACTION`` of the speed)
     is no alteration the other ship can read: not readily apparent. Unless an action of her own
-    in between asked something new of the own ship (:func:`her_actions`): a give-way USV that
-    eased, passing a ship 1 km off, and altered again when that ship turned the wrong way
-    towards her, or stopped, answered a new situation."""
+    in between asked something new of the own ship (:func:`her_actions`), or an action of
+    another ship in hand that did and was answered (:func:`answered_actions`): a give-way USV
+    that eased, passing a ship 1 km off, and altered again when that ship (or another) turned
+    the wrong way towards her, or stopped, answered a new situation."""
     j, m, e = ctx.judge, ctx.manoeuvre, ctx.episode
     if m.start is None:
         return None
     stop = e.end + 1
     cuts = her_actions(ctx, m.start, stop)
+    elsewhere = (ctx.index_at(t) - m.start for t in ctx.answered_elsewhere_s)
+    cuts = sorted({*cuts, *(c for c in elsewhere if 0 < c < stop - m.start)})
     size = m.alteration_deg[m.start : stop]
     course_depth, ci = split_reversal(size, cuts, sides=(1.0, -1.0))
     cut = (1.0 - m.held_speed_m_s[m.start : stop] / max(m.speed_ref_m_s, 0.1)) * 100.0

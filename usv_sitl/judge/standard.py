@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, stee
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "17 (2026-12-24)"
+VERSION = "18 (2026-12-25)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -240,7 +240,9 @@ FIXED: tuple[Fixed, ...] = (
         giveway.ANSWERED_WITHIN_S,
         "s",
         "... and the own ship's answer (a change of her alteration beyond the 5 deg of an "
-        "action) begins within this of her swing: one made long after is her own",
+        "action) begins within this of her swing: one made long after is her own; since "
+        "standard 18 an action of hers so answered is a new situation for every ship in "
+        "hand (an alteration made again for her takes nothing back for a ship that held on)",
     ),
     Fixed(
         "settled course look-back",
