@@ -60,15 +60,17 @@ def test_rule_2b_stops_when_nothing_else_keeps_the_safe_distance():
 def test_a_departure_to_the_other_side_is_held_not_taken_in_turns_with_the_rules():
     """A ship crossing from starboard on a collision course (1.5 km off on each axis, 270 deg at
     5 m/s, as the USV's 5 m/s north: both at the same point at 300 s); the USV gives way to
-    starboard, and at 100 s she turns the wrong way, 70 deg to port, towards it. No starboard
-    course then keeps her safe distance, and the USV departs to port under rule 2(b). On the
+    starboard, and at 120 s she turns the wrong way, 90 deg to port, towards it. No starboard
+    course then keeps her safe distance, even across her bow, and the USV departs to port under
+    rule 2(b) (turned 70 deg at 100 s, she is passed 700 m off by going on round to starboard
+    ahead of her, which rule 15 forbids only where the circumstances admit). On the
     helm of stop 26 the departure's course, held as a negative alteration to starboard, vetoed
     nothing: the next tick went back to the rules' side, and the two took turns every second
     (75 changes of command, passing 523 m; sample-2201-0050: 5 and 255 deg every 0.3 s). The
     departure is held: a handful of jumps of the command in the run (more than 5 deg, or of
     speed; not one per tick, nor the path's degree-by-degree way back), and she passes beyond
     her safe distance (500 m)."""
-    ship = Ship(1, 1500.0, 1500.0, lambda t: 270.0 if t < 100.0 else 200.0, const(5.0))
+    ship = Ship(1, 1500.0, 1500.0, lambda t: 270.0 if t < 120.0 else 180.0, const(5.0))
     run = simulate([ship], 700)
     assert any("rule 2(b)" in c.reason for _, c in run.commands)
     commands = [(turned(c), c.speed_m_s) for _, c in run.commands]
@@ -83,15 +85,16 @@ def test_a_departure_to_the_other_side_is_held_not_taken_in_turns_with_the_rules
 def test_a_departure_keeps_the_side_the_rules_ask_where_that_side_is_safe():
     """The crossing ship of the test above turns the wrong way at 100 s, 70 deg to port towards
     the USV, while the USV, 40 deg to starboard, overtakes a ship at 2 m/s 700 m ahead and 300 m
-    to port. No course within every rule keeps both ships 500 m off, and the USV departs under
-    rule 2(b). Going on round to starboard (rule 15's side, and the side held for the ship
-    overtaken) keeps both beyond their safe distance; on the helm before the rules dropped
-    under rule 2(b) still weighed, the departure was 85 deg to port, nearer the path's course,
-    across both duties. The departure is to starboard, and both ships pass beyond 500 m."""
+    to port. No course that also passes astern of the crossing ship keeps both 500 m off. Going
+    on round to starboard (rule 15's side, and the side held for the ship overtaken), across
+    her bow, keeps both beyond their safe distance; on the helm before the rules dropped under
+    rule 2(b) still weighed, the departure was 85 deg to port, nearer the path's course,
+    across both duties, and since rule 15's "not across her bow" yields first (it asks that
+    only where the circumstances admit), going round needs no departure at all. The action
+    after her turn is to starboard, and both ships pass beyond 500 m."""
     crossing = Ship(1, 1500.0, 1500.0, lambda t: 270.0 if t < 100.0 else 200.0, const(5.0))
     slow = Ship(2, 700.0, -300.0, const(0.0), const(2.0))
     run = simulate([crossing, slow], 600)
-    departure = run.first(lambda c: "rule 2(b)" in c.reason)
-    assert departure is not None
-    assert turned(departure[1]) > 0.0, departure[1].reason
+    after = [c for t, c in run.commands if 100.0 <= t < 200.0]
+    assert after and all(turned(c) > 40.0 for c in after), sorted({round(turned(c)) for c in after})
     assert run.min_separation(1) > 500.0 and run.min_separation(2) > 500.0

@@ -6,7 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 
-from tests.helm_sim import Ship, alteration_deg, const, simulate
+from tests.helm_sim import Ship, alteration_deg, const, simulate, steps
 
 
 def turned(c) -> float:
@@ -56,3 +56,28 @@ def test_the_manoeuvre_is_held_until_she_is_past_even_where_another_duty_pulls_b
 
 def _in_hand(c) -> set[int]:
     return {int(u.split()[-1]) for u in c.units if u.startswith("rule 15 ")}
+
+
+def test_a_ship_from_starboard_that_turns_the_wrong_way_is_not_answered_by_a_port_turn():
+    """Worked by hand (sample-4242-0126's ships on the bench): the USV, 5 m/s on 000, gives way
+    to a ship from starboard (8.3 km ahead and 4.4 km to starboard, 7.8 m/s on 223) with 35 deg
+    to starboard while it stands on for a ship from port (7.4 km ahead and 8.2 km to port, 7.6
+    m/s on 102). At t = 446 s the ship from starboard turns 38 deg the wrong way, to 185: the
+    course held now passes her inside the safe distance, and every course further to
+    starboard crosses her new course line ahead of her, which rule 15 asks the USV to avoid
+    "if the circumstances of the case admit". They do not: a further 35 deg to starboard
+    passes her 1.1 km off, ahead of her, and keeps every other rule. The helm before counted
+    crossing ahead of her with the side rules rule 2(b) drops, found no compliant course, and
+    turned 80 deg to port under rule 2(b), towards the ship from port it stood on for (rule
+    17(c))."""
+    port = Ship(1, 7411.0, -8174.0, const(101.6), const(7.65))
+    starboard = Ship(2, 8327.0, 4353.0, steps(222.8, (446.0, 185.0)), const(7.78))
+    run = simulate([port, starboard], 900, speed_m_s=5.36)
+    assert not any("rule 2(b)" in c.reason for _, c in run.commands)
+    (acted, _) = run.first(lambda c: c.behaviour == "give-way-starboard")
+    manoeuvring = [(t, c) for t, c in run.commands if t >= acted and c.behaviour != "los"]
+    assert manoeuvring and all(turned(c) >= 30.0 for _, c in manoeuvring), sorted(
+        {round(turned(c)) for _, c in manoeuvring}
+    )
+    assert run.min_separation(2) >= 1000.0
+    assert run.min_separation(1) >= 1000.0

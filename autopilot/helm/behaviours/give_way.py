@@ -41,6 +41,7 @@ from autopilot.helm.opinion import (
     ALL_RULES,
     CONFLICTING_DUTIES,
     DEPARTURE,
+    MAY_YIELDS,
     SIDE_TOLERANCE_RAD,
     Choice,
     HelmContext,
@@ -277,13 +278,7 @@ class GiveWay(Quiet):
             why.append("at risk again: a further substantial action")
         elif m.side != 0.0:
             why.append("held until past and clear")
-        if self.no_crossing_ahead:
-            ahead = ctx.predictions[e.mmsi].crosses_ahead_m
-            safe = ctx.contacts[e.mmsi].safe_m
-            crossing = ahead > -safe  # ahead of her, or less than her safe distance astern
-            if self.crossing_ahead_safes is not None:
-                crossing &= ahead < self.crossing_ahead_safes * safe
-            veto |= crossing
+        crossing = self.crossing_ahead(ctx, e)
         # standing on for another ship, a duty that does not press yet waits (binds only once
         # the stand-on course yields, as for a conflict of duties)
         # and so does the ship overtaking, while the CPA is that far off: at a few knots of
@@ -311,8 +306,23 @@ class GiveWay(Quiet):
             applies_from=CONFLICTING_DUTIES if waits else ALL_RULES,
             why=": ".join(why),
         )
+        # rule 15 asks her to avoid crossing ahead "if the circumstances of the case admit": where
+        # no course keeps every rule and the distance, crossing her course line ahead of her at
+        # the safe distance (8(d) still binds) comes before the side rules that rule 2(b) would
+        # drop (a ship from starboard that turned 44 deg the wrong way left the USV every
+        # starboard course ahead of her, and it turned 85 deg to port, towards a ship on its
+        # port side it stood on for: sample-4242-0126)
+        ahead = Opinion(
+            f"rule {self.situation.rule} ahead of {e.mmsi}",
+            self.situation.rule,
+            veto=crossing,
+            relax=MAY_YIELDS,
+            applies_from=duty.applies_from,
+            why=f"{why[0]}: not across her bow if the circumstances admit",
+        )
+        duties = [duty] if crossing is None else [duty, ahead]
         if not waits:
-            return [duty]
+            return duties
         # while it waits, the own ship keeps the course steered at first risk or makes the
         # action in full: altering 10 deg for a ship at anchor while a ship overtaken waited,
         # then 35 deg for her five minutes later, read (to her) as a succession of small
@@ -328,11 +338,24 @@ class GiveWay(Quiet):
         meanwhile = Opinion(
             f"{unit} waiting",
             self.situation.rule,
-            veto=veto & ~kept,
+            veto=(veto if crossing is None else veto | crossing) & ~kept,
             relax=CONFLICTING_DUTIES,
             why=f"{why[0]}: waits; no partial action meanwhile",
         )
-        return [duty, meanwhile]
+        return [*duties, meanwhile]
+
+    def crossing_ahead(self, ctx: HelmContext, e: Encounter) -> np.ndarray | None:
+        """The candidates that cross her course line ahead of her, or less than her safe
+        distance astern (within ``crossing_ahead_safes`` of her safe distance ahead, where
+        set); None where the rule does not ask it."""
+        if not self.no_crossing_ahead:
+            return None
+        ahead = ctx.predictions[e.mmsi].crosses_ahead_m
+        safe = ctx.contacts[e.mmsi].safe_m
+        crossing = ahead > -safe
+        if self.crossing_ahead_safes is not None:
+            crossing &= ahead < self.crossing_ahead_safes * safe
+        return crossing
 
 
 def presses(c: Contact) -> bool:
