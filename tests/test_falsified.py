@@ -141,9 +141,9 @@ From the samples of stop 29 (2026-12-24, standard 16):
   from port that turns; exempting holding on from the extremis floor also while acting for a
   ship (the first form of the change above) held the USV on 065 towards the overtaker, who had
   turned the same way to give way, 145 s off her CPA: 62 m, a near miss (235 m before). The
-  exemption holds only while she is kept for. Neither lawful (17(a)(ii) "not making it worse",
-  15, 8(b)) nor arriving yet: both expected failures; ``test_a_falsified_case_keeps_clear``
-  holds its passing.
+  exemption holds only while she is kept for. Not lawful yet (17(a)(ii) "not making it worse",
+  15): an expected failure; ``test_a_falsified_case_keeps_clear`` holds its passing. It
+  arrives since rule 15's "not across her bow" yields before rule 2(b) does (stop 30).
 """
 
 from __future__ import annotations
@@ -167,7 +167,6 @@ CASES = [
 #: change that makes one arrive has to say so here.
 NOT_ARRIVING = {
     "falsify-colregs-1-0039",
-    "falsify-colregs-1-0461",
     "falsify-colregs-1-0413",
     "falsify-colregs-1-0481",
     "sample-4242-0181",
