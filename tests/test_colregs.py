@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.colregs.contact import Motion, OwnState, Target, contact
+from autopilot.colregs.contact import Contact, Motion, OwnState, Target, contact
 from autopilot.colregs.cpa import cpa
 from autopilot.colregs.encounters import EncounterBook
 from autopilot.colregs.situations import Situation, classify
@@ -237,3 +237,53 @@ def test_a_ship_at_anchor_on_a_fresh_track_is_an_obstacle_until_her_motion_is_be
 
     assert anchored(0.01) is Situation.OBSTACLE
     assert anchored(1e-4) is Situation.CROSSING_GIVE_WAY
+
+
+def quarter_overtaker(own: OwnState, motion: Motion) -> Contact:
+    """A ship 1.5 km off on the starboard quarter (true bearing 140 from the origin), 5.1 m/s on
+    345, overtaking an own ship on 000 at 3.9 m/s: relative motion (1.03, -1.32) m/s, her CPA
+    877 s on, 316 m off (hand-worked: r = (-1149, 964), tcpa = -(r.w)/|w|^2)."""
+    target = Target(7, est(place(140.0, 1500.0), 345.0, 5.1), None, 80.0)
+    return contact(own, motion, target, 500.0, 4.0, 100.0)
+
+
+def test_a_ship_in_hand_is_not_classified_again_on_a_course_altered_for_others():
+    """At the first tick (t = 12 s, the course not yet settled, as at every start) she is in
+    hand as overtaking the own ship (abaft the beam, faster); the own ship then alters 35 deg to
+    starboard for another ship and settles on 035. Classified again on that course she would
+    bear 105 relative, forward of the beam: a crossing from starboard, a ship to give way to
+    instead of one to stand on for (falsify-colregs-1-0364: the USV then gave way to her under
+    rule 2(b), 30 deg to port). The course she was taken in hand on is still the one the risk
+    arose on; on a course merely settling (a waypoint's turn) she is classified again
+    (``test_a_situation_classified_on_an_unsettled_course_is_classified_again``)."""
+    book = EncounterBook(Colav())
+    start = Motion(0.0, 3.9, False)
+    first = book.update(12.0, (0.0, 0.0), start, (3.9, 0.0), {7: quarter_overtaker(OWN, start)})
+    assert first[7].situation is Situation.OVERTAKEN and first[7].provisional
+    altered = Motion(R(35.0), 3.9, True)
+    c = quarter_overtaker(OWN, altered)
+    assert classify(c, 3.9, 22.5, 0.5) is Situation.CROSSING_GIVE_WAY  # as seen from 035
+    later = book.update(40.0, (0.0, 0.0), altered, (3.9, 0.0), {7: c}, engaged=frozenset({2}))
+    assert later[7].situation is Situation.OVERTAKEN and not later[7].provisional
+    assert later[7].reference_rad == 0.0
+
+
+def test_a_ship_first_seen_while_manoeuvring_for_another_is_read_as_when_it_began():
+    """A ship in hand from t = 0 (dead ahead, head-on) and the own ship, 3.9 m/s on 000, turns
+    to 055 for her; a Class B ship's first report comes at t = 18 s: the overtaker of the case
+    above.
+    (The own ship, turned at t = 12 s, is at (60, 19).) Had she held her course the ship was at
+    risk from the start, overtaking: that is her
+    situation and 000 the course kept for her, not the crossing from starboard she looks like
+    from 055 (sample-2201-0054: the USV gave way to a yacht overtaking it, 45 deg to port
+    under rule 2(b))."""
+    book = EncounterBook(Colav())
+    ahead = seen(0.0, 180.0, 5.0, d=4000.0)
+    book.update(0.0, (0.0, 0.0), Motion(0.0, 3.9, True), (3.9, 0.0), {2: ahead})
+    turned = Motion(R(55.0), 3.9, False)
+    own = OwnState(18.0, 60.2, 19.2, R(55.0), R(55.0), 3.9)
+    c = quarter_overtaker(own, turned)
+    assert classify(c, 3.9, 22.5, 0.5) is Situation.CROSSING_GIVE_WAY  # as seen from 055
+    now = book.update(18.0, own.ne, turned, (3.9, 0.0), {2: ahead, 7: c}, frozenset({2}))
+    assert now[7].situation is Situation.OVERTAKEN
+    assert now[7].reference_rad == 0.0

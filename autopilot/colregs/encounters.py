@@ -19,12 +19,12 @@ clear, with what the own ship has done about her so far.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from autopilot.colregs.contact import Contact, Motion
 from autopilot.colregs.cpa import Cpa, cpa
 from autopilot.colregs.situations import Situation, classify, forward_of_beam
-from autopilot.geometry import wrap_pi
+from autopilot.geometry import wrap_2pi, wrap_pi
 from usv_wire.scenario import Colav
 
 CLEAR_S = 60.0  # past and clear this long on end (a margin over the tracks' doubt)
@@ -36,6 +36,9 @@ OPENING_M_S = 0.1  # slower relative motion than this is not opening
 #: An overtaker this many safe distances off the own course line, the range opening, is past
 #: and clear of the own ship overtaken, though abaft her beam (as the judge reads 13(d)).
 ABEAM_CLEAR = 2.0
+#: The own course this near an encounter's reference is still that course (see
+#: :meth:`EncounterBook.turned_for_others`)
+REFERENCE_KEPT_RAD = math.radians(10.0)
 STOPPED_KN = 1.0
 STOPPED_S = 20.0
 KN = 1852.0 / 3600.0
@@ -91,27 +94,69 @@ class EncounterBook:
         self.c = colav
         self.active: dict[int, Encounter] = {}
         self.cleared_s: dict[int, float] = {}
-        #: The motion steered before the encounters in hand began (the last with none in hand).
+        #: The motion steered before the encounters in hand began (the last with none in hand),
+        #: and when and where the own ship then was
         self.base: Motion | None = None
+        self.base_at: tuple[float, tuple[float, float]] | None = None
 
     def take_in_hand(
         self, t_s: float, own_ne: tuple[float, float], motion: Motion, c: Contact
     ) -> Encounter | None:
-        """A new encounter if she poses a risk on the motion steered now, or on the one steered
-        before the manoeuvre in hand began (the risk with her arose then, though the manoeuvre
-        for another ship hides it now: she is judged from that course, and held to it)."""
+        """A new encounter if she posed a risk on the motion steered before the manoeuvre in
+        hand began, had the own ship held it (the risk with her arose then, though her reports
+        came later or the manoeuvre for another ship hides it now: she is judged from that
+        course, and held to it), or poses one on the motion steered now.
+
+        A ship first seen while the own ship manoeuvres for others is read as she was when it
+        began, from where each ship then was: a Class B sailing yacht overtaking from the
+        starboard quarter, her first report 6 s after the USV had turned 55 deg for a fishing
+        vessel, read on the new course as a crossing from starboard, was given way to under
+        rule 2(b), 45 deg to port of the course the USV had to keep for her (sample-2201-0054)."""
         strict = self.recently_cleared(c.mmsi, t_s)
-        for m in (motion, self.base) if self.base is not None else (motion,):
-            if self.risky(own_ne, m.velocity, c, strict=strict):
-                return Encounter(
-                    c.mmsi,
-                    self.situation(c, m),
-                    t_s,
-                    m.course_rad,
-                    m.speed_m_s,
-                    provisional=not m.settled,
-                )
+        then = self.as_at_base(t_s, c, strict)
+        if then is not None:
+            return then
+        if self.risky(own_ne, motion.velocity, c, strict=strict):
+            return Encounter(
+                c.mmsi,
+                self.situation(c, motion),
+                t_s,
+                motion.course_rad,
+                motion.speed_m_s,
+                provisional=not motion.settled,
+            )
         return None
+
+    def as_at_base(self, t_s: float, c: Contact, strict: bool) -> Encounter | None:
+        """The encounter with ``c``'s ship as it stood when the manoeuvre in hand began, had
+        she held her course and speed since (None: none in hand, or no risk with her then): the
+        risk on the base motion from the base position, her CPA within the risk horizon then,
+        and the situation from the bearings then."""
+        if not self.active or self.base is None or self.base_at is None:
+            return None
+        base, (t0, (n0, e0)) = self.base, self.base_at
+        dt = t_s - t0
+        vn, ve = base.velocity
+        held = (n0 + vn * dt, e0 + ve * dt)
+        if not self.risky(held, base.velocity, c, strict=strict):
+            return None
+        if cpa(held, base.velocity, c.ne, c.velocity).tcpa_s + dt > self.c.risk.tcpa_s:
+            return None  # her CPA beyond the risk horizon then: no risk yet
+        her_then = (c.ne[0] - c.velocity[0] * dt, c.ne[1] - c.velocity[1] * dt)
+        bearing_then = math.atan2(her_then[1] - e0, her_then[0] - n0)
+        seen = replace(
+            c,
+            beta_t_deg=math.degrees(wrap_2pi(bearing_then - base.course_rad)) % 360.0,
+            beta_o_deg=math.degrees(wrap_2pi(bearing_then + math.pi - c.course_rad)) % 360.0,
+        )
+        return Encounter(
+            c.mmsi,
+            self.situation(seen, base),
+            t_s,
+            base.course_rad,
+            base.speed_m_s,
+            provisional=not base.settled,
+        )
 
     def stopped(self, t_s: float, e: Encounter, c: Contact) -> None:
         """A ship in hand that has stopped (under ``STOPPED_KN`` for ``STOPPED_S``) is an
@@ -186,6 +231,22 @@ class EncounterBook:
             past = not forward_of_beam(c.beta_t_deg) or not forward_of_beam(c.beta_o_deg)
         return opening and past
 
+    @staticmethod
+    def turned_for_others(e: Encounter, motion: Motion, engaged: frozenset[int]) -> bool:
+        """Has the own ship, since ``e`` was taken in hand on a course not yet settled, left
+        that course for other ships (by more than ``REFERENCE_KEPT_RAD``)? Then the course she
+        settles on is her action for them, not the course she steered when the risk with
+        ``e``'s ship arose, and the situation is still read from that course: three ships in
+        hand at the first tick, the USV (its course not settled, as at every start) altered 35
+        deg for two of them, and the third, overtaking from the starboard quarter, was
+        classified again on the new course as a crossing from starboard: the USV gave way to
+        her under rule 2(b), 30 deg to port of the course it had to keep for her (rule
+        17(a)(i); falsify-colregs-1-0155, -0364)."""
+        others = engaged - {e.mmsi}
+        return (
+            bool(others) and abs(wrap_pi(motion.course_rad - e.reference_rad)) > REFERENCE_KEPT_RAD
+        )
+
     def update(
         self,
         t_s: float,
@@ -200,7 +261,7 @@ class EncounterBook:
         for mmsi in [m for m in self.active if m not in contacts]:
             del self.active[mmsi]  # out of range or track deleted
         if not self.active:
-            self.base = motion
+            self.base, self.base_at = motion, (t_s, own_ne)
         for mmsi, c in contacts.items():
             e = self.active.get(mmsi)
             if e is None:
@@ -210,7 +271,8 @@ class EncounterBook:
                 continue
             if e.provisional and motion.settled:
                 e.provisional = False
-                if mmsi not in engaged:  # nothing done about her yet: look again
+                if mmsi not in engaged and not self.turned_for_others(e, motion, engaged):
+                    # nothing done about her yet, nor for another ship since: look again
                     if not self.risky(own_ne, motion.velocity, c):
                         del self.active[mmsi]  # no risk on the settled course after all
                         continue
