@@ -98,3 +98,21 @@ def test_a_departure_keeps_the_side_the_rules_ask_where_that_side_is_safe():
     after = [c for t, c in run.commands if 100.0 <= t < 200.0]
     assert after and all(turned(c) > 40.0 for c in after), sorted({round(turned(c)) for c in after})
     assert run.min_separation(1) > 500.0 and run.min_separation(2) > 500.0
+
+
+def test_a_further_action_for_a_ship_at_risk_again_is_one_that_ends_it():
+    """The two ships of the test above (a crossing ship and a slow one overtaken), the crossing
+    ship turning later and harder: 90 deg to port towards the USV at 120 s. On the course it
+    holds (040) she is at risk again, and a further substantial action is due. The one chosen
+    must end that risk: 80 deg further round to starboard passed her 572 m off, short of the
+    575 m that re-opens it, so at the next tick she was at risk again from 120, no course a
+    further 30 deg round kept her safe distance, and five seconds on the USV departed to 275
+    under rule 2(b): 040, 120, 275 in five seconds. One action for her turn, held: the command
+    changes course once between her turn and a minute on."""
+    crossing = Ship(1, 1500.0, 1500.0, lambda t: 270.0 if t < 120.0 else 180.0, const(5.0))
+    slow = Ship(2, 700.0, -300.0, const(0.0), const(2.0))
+    run = simulate([crossing, slow], 200)
+    window = [turned(c) for t, c in run.commands if 115.0 <= t < 180.0]
+    changes = sum(abs(alteration_deg(a, b)) > 5.0 for a, b in itertools.pairwise(window))
+    assert changes == 1, sorted(set(round(a) for a in window))
+    assert run.min_separation(1) > 500.0 and run.min_separation(2) > 500.0

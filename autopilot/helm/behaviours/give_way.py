@@ -228,6 +228,14 @@ class GiveWay(Quiet):
         now, passing = passing_m(ctx.own.ne, own_v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and passing < reclear_m(c, ctx.colav)
 
+    @staticmethod
+    def leaves_at_risk(ctx: HelmContext, e: Encounter) -> np.ndarray:
+        """The candidates on which :meth:`at_risk_again` would still find her at risk."""
+        p, c = ctx.predictions[e.mmsi], ctx.contacts[e.mmsi]
+        if ctx.standing_on:
+            return (p.tcpa_s > 0.0) & (p.widened_m < c.safe_m)
+        return (p.tcpa_s > 0.0) & (p.risk_passing_m < reclear_m(c, ctx.colav))
+
     def _opinions(self, ctx: HelmContext, e: Encounter, m: Manoeuvre) -> list[Opinion]:
         t, s = self.table, ctx.space
         alteration = s.alteration_rad(e.reference_rad)
@@ -274,7 +282,10 @@ class GiveWay(Quiet):
             # minutes off, 155 deg to port (sample-2201-0119)
             again = m.side * s.alteration_rad(ctx.motion.course_rad)
             enough = (again >= minimum - 1e-6) | (slow & (again >= -SIDE_TOLERANCE_RAD))
-            veto |= ~enough
+            # and one that ends it: a further action that leaves her at risk again is asked
+            # for again at the next tick, 30 deg further each time (a USV went 40, 120 and, at
+            # rule 2(b), 275 deg in five seconds for a crossing ship that had turned towards it)
+            veto |= ~enough | self.leaves_at_risk(ctx, e)
             why.append("at risk again: a further substantial action")
         elif m.side != 0.0:
             why.append("held until past and clear")
