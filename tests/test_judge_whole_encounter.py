@@ -397,6 +397,41 @@ def test_an_answer_to_one_ship_s_manoeuvre_takes_nothing_back_for_another(
     assert_made_again(e, margin)
 
 
+@pytest.mark.parametrize(
+    ("her_course", "margin"),
+    [(steps(270.0, (800, 250.0)), None), (steps(250.0), -25.0)],
+    ids=["her-new-risk", "the-ease-made-it"],
+)
+def test_an_ease_once_clear_made_again_for_another_ship_s_new_risk_takes_nothing_back(
+    tmp_path, her_course, margin
+):
+    """Standard 19, on an examiner's ruling (2026-12-25): the USV (5 m/s on 000) overtakes a
+    ship 2 km ahead and 100 m to starboard (2 m/s on 000), altering 40 deg at t = 20 s, and
+    eases to 005 at 500 s, clear of her: at (1938, 1541) against her (3000, 100), 1.8 km off,
+    the range opening (r.w = 1062 x -1.83 + -1441 x -3.21 > 0), and 1.6 km off on the eased
+    course (|r x w| / |w| with w = (-2.98, -0.44)). A ship from starboard at 5 m/s on 270,
+    which crosses the eased track 1.5 km ahead of the USV (at t = 1437 s), turns at 800 s to
+    250, onto a collision course (the two at (6918, 1981) at t = 1500 s): a new risk of her
+    making, five minutes after the ease, and at 850 s the USV gives way to her with 40 deg to
+    starboard (to 045), lawfully (the ship overtaken is past and clear at 1051 s). Read for
+    the ship overtaken, 40, 5 and 45 deg are 35 taken back and made again (25 beyond the 10
+    allowed): a fresh action for a fresh situation, not that. Where she steers 250 from the
+    start (she meets the eased track at 1500 s, and the course held before the ease by
+    miles), the ease made the risk, and the reading stands."""
+    course = steps(0.0, (20, 40.0), (500, 5.0), (850, 45.0))
+    overtaken = Ship(TARGET, (2000.0, 100.0), steps(0.0), steps(2.0))
+    start = (8115.0, 9270.0) if her_course(0.0) == 270.0 else (9483.0, 9029.0)
+    crosser = Ship(SECOND, start, her_course, steps(5.0))
+    verdict = verdict_of(tmp_path, [own(course), overtaken, crosser], seconds=1500, waypoints=LONG)
+    e = the_one(verdict)
+    assert e.situation == "overtaking", e.verdict()
+    (y,) = [x for x in verdict.own if x.other_mmsi == SECOND]
+    assert y.situation == "crossing-give-way", y.verdict()
+    if margin is None:
+        assert y.compliant, y.verdict()
+    assert_made_again(e, margin)
+
+
 def test_an_ease_still_going_on_at_her_action_is_read_whole_before_it():
     """Standard 14, the reviewer's case, on the alteration itself (1 sample a second): held at
     40 deg, eased at 1 deg/s to 10 from sample 10 to 40, held, and made again to 45 at sample 60,

@@ -3,6 +3,7 @@ other ship's conduct towards the own ship (the evidence rule 2(b) needs), and th
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import dataclass
 from typing import Any
@@ -11,7 +12,7 @@ import msgspec
 import numpy as np
 
 from usv_sitl.judge import giveway, standon
-from usv_sitl.judge.context import Context
+from usv_sitl.judge.context import ALONE, Company, Context
 from usv_sitl.judge.departures import excuse
 from usv_sitl.judge.duties import actions_first, give_way_first
 from usv_sitl.judge.early import before_any_risk
@@ -32,11 +33,11 @@ READINGS = {
 
 
 def judge_reading(
-    pair: Pair, episode: Episode, judge: Judge, elsewhere: tuple[float, ...] = ()
+    pair: Pair, episode: Episode, judge: Judge, company: Company = ALONE
 ) -> tuple[Encounter, Context]:
     s = episode.situation
     manoeuvre = analyse(pair, episode, judge, settle=s.role is not Role.STAND_ON)
-    ctx = Context(pair, episode, manoeuvre, judge, answered_elsewhere_s=elsewhere)
+    ctx = Context(pair, episode, manoeuvre, judge, company)
     own_making = episode.maker is Maker.SUBJECT
     if s.role is Role.STAND_ON:
         # no standing on into a risk of her own making: passing at the safe distance is hers
@@ -86,42 +87,52 @@ def _not_hers(ctx: Context, checks: list) -> list[Departure]:
 
 
 def judge_episode(
-    pair: Pair, episode: Episode, judge: Judge, elsewhere: tuple[float, ...] = ()
+    pair: Pair, episode: Episode, judge: Judge, company: Company = ALONE
 ) -> tuple[Encounter, Context]:
     """The plain reading of the situation, unless another the rules allow in doubt finds the
-    conduct lawful (no violation at all) where the plain one does not. ``elsewhere``: when
-    other ships' actions that asked something of the own ship were answered
-    (``Context.answered_elsewhere_s``)."""
-    plain = judge_reading(pair, episode, judge, elsewhere)
+    conduct lawful (no violation at all) where the plain one does not. ``company``: what the
+    own ship's other encounters tell this one."""
+    plain = judge_reading(pair, episode, judge, company)
     if plain[0].compliant:
         return plain
     for situation in episode.readings[1:]:
-        other = judge_reading(pair, episode.read_as(situation), judge, elsewhere)
+        other = judge_reading(pair, episode.read_as(situation), judge, company)
         if other[0].compliant:
             other[0].reading = READINGS.get(situation, "")
             return other
     return plain
 
 
-def conduct(
-    pair: Pair, judge: Judge, elsewhere: tuple[float, ...] = ()
-) -> list[tuple[Encounter, Context]]:
-    return [judge_episode(pair, e, judge, elsewhere) for e in episodes(pair, judge)]
+def conduct(pair: Pair, judge: Judge, company: Company = ALONE) -> list[tuple[Encounter, Context]]:
+    return [judge_episode(pair, e, judge, company) for e in episodes(pair, judge)]
 
 
 def conduct_in_company(pairs: dict[int, Pair], judge: Judge) -> list[tuple[Encounter, Context]]:
     """The own ship's conduct towards each ship, each read knowing when the others' actions
-    asked something new of her and she answered them (``giveway.answered_actions``): an
-    alteration made again for one ship is no alteration taken back for another."""
+    asked something new of her and she answered them (``giveway.answered_actions``), and where
+    a new risk with another ship arose that she acted for lawfully: an alteration made again
+    for one ship is no alteration taken back for another."""
     judged = {m: conduct(p, judge) for m, p in pairs.items()}
     answered = {
         m: [t for _, ctx in episodes_of for t in giveway.answered_actions(ctx)]
         for m, episodes_of in judged.items()
     }
+    lawful = {
+        m: [
+            (e.first_risk_t_s, math.inf if e.clear_t_s is None else e.clear_t_s)
+            for e, _ in episodes_of
+            if e.checks and e.compliant
+        ]
+        for m, episodes_of in judged.items()
+    }
     for m, p in pairs.items():
-        elsewhere = tuple(sorted(t for k, ts in answered.items() if k != m for t in ts))
-        if elsewhere:
-            judged[m] = conduct(p, judge, elsewhere)
+        company = Company(
+            tuple(sorted(t for k, ts in answered.items() if k != m for t in ts)),
+            tuple(sorted(r for k, rs in lawful.items() if k != m for r in rs)),
+        )
+        made_again = any(giveway.made_again(e) for e, _ in judged[m])
+        if company.answered_s or (company.lawful_risks_s and made_again):
+            judged[m] = conduct(p, judge, company)
     return [x for m in pairs for x in judged[m]]
 
 

@@ -17,15 +17,30 @@ from usv_wire.scenario import Judge
 
 
 @dataclass(frozen=True)
+class Company:
+    """What the own ship's other encounters of the run tell one of them (rule 8(b) reads an
+    alteration against every ship in hand, not only this one)."""
+
+    #: When other ships' actions that asked something new of the own ship were answered
+    #: (``giveway.answered_actions``): a new situation for every ship in hand
+    answered_s: tuple[float, ...] = ()
+    #: Other ships' encounters (first risk, past and clear; inf: not cleared), in seconds, in
+    #: which the own ship's conduct was lawful: a new risk she was right to act for
+    #: (``giveway.made_again_for_another``)
+    lawful_risks_s: tuple[tuple[float, float], ...] = ()
+
+
+#: A ship judged alone (or before her company is known)
+ALONE = Company()
+
+
+@dataclass(frozen=True)
 class Context:
     pair: Pair
     episode: Episode
     manoeuvre: Manoeuvre
     judge: Judge
-    #: When other ships in hand manoeuvred in a way that asked something new of the own ship in
-    #: their own encounter, and the own ship began to answer (``giveway.answered_actions``): a
-    #: new situation for every ship in hand, not only for the one that made it
-    answered_elsewhere_s: tuple[float, ...] = ()
+    company: Company = ALONE
 
     @property
     def t(self) -> np.ndarray:

@@ -6,6 +6,7 @@ and so (as rule 15 is taught) do not turn to port for a ship forward of the beam
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 
@@ -22,7 +23,7 @@ from usv_sitl.judge.signals import Track
 from usv_sitl.judge.situation import KN, Situation, would_pass_m
 from usv_sitl.judge.steered import STEADY_DEG as HEAD_STEADY_DEG
 from usv_sitl.judge.temporal import always, samples, window
-from usv_sitl.judge.verdict import Check
+from usv_sitl.judge.verdict import Check, Encounter
 
 #: After a speed reduction, getting back more than this fraction of the settled speed is
 #: easing it (the speed counterpart of ``hold_tolerance_deg``).
@@ -224,6 +225,14 @@ NEAR_SAFES = 2.0
 ANSWERED_WITHIN_S = 180.0
 
 
+#: An ease at least this many safe distances off her, the range opening, was made once clear
+#: of her, and ...
+EASED_CLEAR_SAFES = 2.0
+#: ... a new risk with another ship this long after it was not of its making (standard 19, see
+#: :func:`made_again_for_another`)
+NEW_RISK_AFTER_EASE_S = 60.0
+
+
 def her_actions(ctx: Context, start: int, stop: int) -> list[int]:
     """Where, within ``start:stop`` (counted from ``start``), an answer to an action of the
     other ship's own may begin: an action that asked something new of the own ship, her new
@@ -396,10 +405,15 @@ def not_taken_back(ctx: Context) -> Check | None:
         return None
     stop = e.end + 1
     cuts = her_actions(ctx, m.start, stop)
-    elsewhere = (ctx.index_at(t) - m.start for t in ctx.answered_elsewhere_s)
+    elsewhere = (ctx.index_at(t) - m.start for t in ctx.company.answered_s)
     cuts = sorted({*cuts, *(c for c in elsewhere if 0 < c < stop - m.start)})
     size = m.alteration_deg[m.start : stop]
     course_depth, ci = split_reversal(size, cuts, sides=(1.0, -1.0))
+    for_another = None
+    if course_depth > j.hold_tolerance_deg:
+        for_another = made_again_for_another(ctx, size, cuts, ci)
+        if for_another is not None:
+            course_depth, ci, _ = for_another
     cut = (1.0 - m.held_speed_m_s[m.start : stop] / max(m.speed_ref_m_s, 0.1)) * 100.0
     speed_depth, si = split_reversal(cut, cuts)
     speed_tolerance = SPEED_RETURN_FRACTION * 100.0
@@ -417,9 +431,70 @@ def not_taken_back(ctx: Context) -> Check | None:
         if passed and course_depth <= 0.0 and speed_depth <= 0.0
         else f"{what}{'' if passed else ' before past and clear'} (t={ctx.time(at):.0f} s)"
     )
+    if for_another is not None and unit == "deg":
+        reason += (
+            f"; eased once clear of her and made again for another ship's new risk "
+            f"(t={for_another[2]:.0f} s)"
+        )
     return Check(
         "8(b)", "not taken back and made again", passed, margin, unit, ctx.time(at), reason
     )
+
+
+def made_again(encounter: Encounter) -> bool:
+    """Did ``encounter`` fail 8(b) by an alteration taken back and made again?"""
+    return any(
+        c.rule == "8(b)" and c.name == "not taken back and made again" and not c.passed
+        for c in encounter.checks
+    )
+
+
+def made_again_for_another(
+    ctx: Context, size: np.ndarray, cuts: list[int], trough: int
+) -> tuple[float, int, float] | None:
+    """Standard 19, on an examiner's ruling (2026-12-25): an alteration eased once clear of
+    her and made again for a new risk with another ship, which the own ship then acted for
+    lawfully, is a fresh action for a fresh situation, not this one taken back and made again.
+    The reading (``size`` from the manoeuvre's start, ``cuts`` as :func:`split_reversal`'s,
+    ``trough`` where the alteration was taken back to) is split once, at the first risk of
+    another encounter (``Context.company``) where:
+
+    * the ease was sound: there she was at least ``EASED_CLEAR_SAFES`` safe distances off,
+      the range opening, and from there to past and clear she stays beyond the safe distance
+      (an ease that brings her inside it is 8(d)'s fault, and no licence);
+    * the new risk arose at least ``NEW_RISK_AFTER_EASE_S`` after the ease (a risk the ease
+      itself made, with a third ship on the eased course, splits nothing);
+    * the alteration is made again within that encounter (begun after its first risk, split
+      whole before it if still changing, and before she is past and clear), and the own ship's
+      conduct there was lawful (a pretext of a second ship buys nothing).
+
+    A USV overtaking a slow ship eased 35 deg back to its track 1.2 km abeam of her, opening;
+    three minutes on an overtaker that had passed clear turned the wrong way, a new risk, and
+    the USV, stand-on, acted for her under 17(a)(ii) with 58 deg to port: 8(b) failed by 25 deg
+    for the ship overtaken (sample-4242-0090). Returns the depth, the trough and the time of
+    the new risk; None if no such split makes the reading pass. (The course is read so; a
+    speed reduction taken back and made again is read as before.)"""
+    m, p, e, j = ctx.manoeuvre, ctx.pair, ctx.episode, ctx.judge
+    if m.start is None:
+        return None
+    ease, stop = m.start + trough, e.end + 1
+    safe = e.safe_m
+    if p.range_m[ease] < EASED_CLEAR_SAFES * safe or p.tcpa_s[ease] >= 0.0:
+        return None  # eased while not yet clear of her
+    if float(np.min(p.range_m[ease:stop])) < safe:
+        return None  # the ease, or what followed, brought her inside the safe distance
+    after = ease + samples(p.t_s, NEW_RISK_AFTER_EASE_S)
+    for onset_s, clear_s in ctx.company.lawful_risks_s:
+        k = ctx.index_at(onset_s)
+        if not (after <= k < stop):
+            continue
+        until = min(ctx.index_at(clear_s) + 1, stop) if math.isfinite(clear_s) else stop
+        if not answered_from(m.alteration_deg, k, until):
+            continue  # not made again while that encounter was in hand
+        depth, at = split_reversal(size, sorted({*cuts, k - m.start}), sides=(1.0, -1.0))
+        if depth <= j.hold_tolerance_deg:
+            return depth, at, onset_s
+    return None
 
 
 def making_way(ctx: Context) -> np.ndarray:

@@ -18,7 +18,7 @@ from usv_sitl.judge import giveway, manoeuvre, signals, situation, standon, stee
 from usv_sitl.judge.early import FORESIGHT
 from usv_wire.scenario import Judge
 
-VERSION = "18 (2026-12-25)"
+VERSION = "19 (2026-12-25)"
 
 #: Where each ``[judge]`` default comes from. The scale is that of the scenarios here: an 8 m
 #: USV at 5 m/s among 80 m coasters at 2-8.5 m/s, in open water, closing at 3-14 m/s.
@@ -243,6 +243,22 @@ FIXED: tuple[Fixed, ...] = (
         "action) begins within this of her swing: one made long after is her own; since "
         "standard 18 an action of hers so answered is a new situation for every ship in "
         "hand (an alteration made again for her takes nothing back for a ship that held on)",
+    ),
+    Fixed(
+        "eased once clear of her",
+        giveway.EASED_CLEAR_SAFES,
+        "safe distances",
+        "an alteration eased with her this far off, the range opening, and kept beyond the "
+        "safe distance after, then made again for another ship's new risk that the own ship "
+        "acted for lawfully, is a fresh action, not this one taken back and made again (the "
+        "examiner's ruling for standard 19; once per encounter) ...",
+    ),
+    Fixed(
+        "a new risk after the ease",
+        giveway.NEW_RISK_AFTER_EASE_S,
+        "s",
+        "... if that risk arose at least this long after the ease (one the ease made splits "
+        "nothing)",
     ),
     Fixed(
         "settled course look-back",
