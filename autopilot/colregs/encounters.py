@@ -117,15 +117,19 @@ class EncounterBook:
         if then is not None:
             return then
         if self.risky(own_ne, motion.velocity, c, strict=strict):
-            return Encounter(
-                c.mmsi,
-                self.situation(c, motion),
-                t_s,
-                motion.course_rad,
-                motion.speed_m_s,
-                provisional=not motion.settled,
-            )
+            return self.encounter(t_s, c, motion)
         return None
+
+    def encounter(self, t_s: float, c: Contact, motion: Motion) -> Encounter:
+        """A new encounter with ``c``'s ship, classified on ``motion`` and held to it."""
+        return Encounter(
+            c.mmsi,
+            self.situation(c, motion),
+            t_s,
+            motion.course_rad,
+            motion.speed_m_s,
+            provisional=not motion.settled,
+        )
 
     def as_at_base(self, t_s: float, c: Contact, strict: bool) -> Encounter | None:
         """The encounter with ``c``'s ship as it stood when the manoeuvre in hand began, had
@@ -149,14 +153,7 @@ class EncounterBook:
             beta_t_deg=math.degrees(wrap_2pi(bearing_then - base.course_rad)) % 360.0,
             beta_o_deg=math.degrees(wrap_2pi(bearing_then + math.pi - c.course_rad)) % 360.0,
         )
-        return Encounter(
-            c.mmsi,
-            self.situation(seen, base),
-            t_s,
-            base.course_rad,
-            base.speed_m_s,
-            provisional=not base.settled,
-        )
+        return self.encounter(t_s, seen, base)
 
     def stopped(self, t_s: float, e: Encounter, c: Contact) -> None:
         """A ship in hand that has stopped (under ``STOPPED_KN`` for ``STOPPED_S``) is an
