@@ -100,27 +100,23 @@ class EncounterBook:
         self.base_at: tuple[float, tuple[float, float]] | None = None
 
     def take_in_hand(
-        self,
-        t_s: float,
-        own_ne: tuple[float, float],
-        motion: Motion,
-        c: Contact,
-        engaged: frozenset[int] = frozenset(),
+        self, t_s: float, own_ne: tuple[float, float], motion: Motion, c: Contact
     ) -> Encounter | None:
         """A new encounter if she posed a risk on the motion steered before the manoeuvre in
         hand began, had the own ship held it (the risk with her arose then, though her reports
         came later or the manoeuvre for another ship hides it now: she is judged from that
         course, and held to it), or poses one on the motion steered now.
 
-        A ship first seen while the own ship manoeuvres for others (``engaged``: the ships some
-        behaviour has acted for) is read as she was when it began, from where each ship then
-        was (in a straight line: a manoeuvre begun before a waypoint and still in hand after it
-        is read on the leg it began on): a Class B sailing yacht overtaking from the
-        starboard quarter, her first report 6 s after the USV had turned 55 deg for a fishing
-        vessel, read on the new course as a crossing from starboard, was given way to under
-        rule 2(b), 45 deg to port of the course the USV had to keep for her (sample-2201-0054)."""
+        A ship first seen while ships are in hand is read as she was when the first of them was
+        taken in hand, from where each ship then was (in a straight line: with encounters in
+        hand across a waypoint's turn, on the leg they began on; a guard reading her so only
+        while some ship is acted for broke two falsified cases, 0080 and 2201-0004): a Class B
+        sailing yacht overtaking from the starboard quarter, her first report 6 s after the USV
+        had turned 55 deg for a fishing vessel, read on the new course as a crossing from
+        starboard, was given way to under rule 2(b), 45 deg to port of the course the USV had
+        to keep for her (sample-2201-0054)."""
         strict = self.recently_cleared(c.mmsi, t_s)
-        then = self.as_at_base(t_s, c, strict) if engaged - {c.mmsi} else None
+        then = self.as_at_base(t_s, c, strict)
         if then is not None:
             return then
         if self.risky(own_ne, motion.velocity, c, strict=strict):
@@ -269,7 +265,7 @@ class EncounterBook:
         for mmsi, c in contacts.items():
             e = self.active.get(mmsi)
             if e is None:
-                taken = self.take_in_hand(t_s, own_ne, motion, c, engaged)
+                taken = self.take_in_hand(t_s, own_ne, motion, c)
                 if taken is not None:
                     self.active[mmsi] = taken
                 continue
