@@ -150,6 +150,16 @@ def sigma_of(spread: Sequence[Any] | np.ndarray, dt_s: Any, own_sigma_m_s: float
     return sigma_from(spread_largest(spread, dt_s), dt_s, own_sigma_m_s)
 
 
+def relative_bearings(
+    true_bearing: float, own_course: float, her_course: float
+) -> tuple[float, float]:
+    """(beta_t, beta_o), degrees in [0, 360): where she bears from the own course, and where
+    the own ship bears from hers, for a true bearing of her from the own ship (radians)."""
+    beta_t = math.degrees(wrap_2pi(true_bearing - own_course)) % 360.0
+    beta_o = math.degrees(wrap_2pi(true_bearing + math.pi - her_course)) % 360.0
+    return beta_t, beta_o
+
+
 def contact(
     own: OwnState,
     motion: Motion,
@@ -161,8 +171,7 @@ def contact(
     est = target.estimate
     ne = (est.north_m, est.east_m)
     true_bearing = bearing(own.ne, ne)
-    beta_t = math.degrees(wrap_2pi(true_bearing - motion.course_rad)) % 360.0
-    beta_o = math.degrees(wrap_2pi(true_bearing + math.pi - est.cog_rad)) % 360.0
+    beta_t, beta_o = relative_bearings(true_bearing, motion.course_rad, est.cog_rad)
     length = target.length_m if target.length_m else default_length_m
     return Contact(
         mmsi=target.mmsi,

@@ -21,10 +21,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-from autopilot.colregs.contact import Contact, Motion
+from autopilot.colregs.contact import Contact, Motion, relative_bearings
 from autopilot.colregs.cpa import Cpa, cpa
 from autopilot.colregs.situations import Situation, classify, forward_of_beam
-from autopilot.geometry import wrap_2pi, wrap_pi
+from autopilot.geometry import bearing, wrap_pi
 from usv_wire.scenario import Colav
 
 CLEAR_S = 60.0  # past and clear this long on end (a margin over the tracks' doubt)
@@ -150,12 +150,8 @@ class EncounterBook:
         if cpa(held, base.velocity, c.ne, c.velocity).tcpa_s + dt > self.c.risk.tcpa_s:
             return None  # her CPA beyond the risk horizon then: no risk yet
         her_then = (c.ne[0] - c.velocity[0] * dt, c.ne[1] - c.velocity[1] * dt)
-        bearing_then = math.atan2(her_then[1] - e0, her_then[0] - n0)
-        seen = replace(
-            c,
-            beta_t_deg=math.degrees(wrap_2pi(bearing_then - base.course_rad)) % 360.0,
-            beta_o_deg=math.degrees(wrap_2pi(bearing_then + math.pi - c.course_rad)) % 360.0,
-        )
+        then = relative_bearings(bearing((n0, e0), her_then), base.course_rad, c.course_rad)
+        seen = replace(c, beta_t_deg=then[0], beta_o_deg=then[1])
         return self.encounter(t_s, seen, base)
 
     def stopped(self, t_s: float, e: Encounter, c: Contact) -> None:
