@@ -392,6 +392,10 @@ def split_reversal(
     return best
 
 
+#: The rule and name of :func:`not_taken_back`'s check
+MADE_AGAIN = ("8(b)", "not taken back and made again")
+
+
 def not_taken_back(ctx: Context) -> Check | None:
     """Rule 8(b): an alteration taken back and made again before the other is past and clear
     (by more than ``hold_tolerance_deg`` of course or ``SPEED_RETURN_FRACTION`` of the speed)
@@ -436,17 +440,12 @@ def not_taken_back(ctx: Context) -> Check | None:
             f"; eased once clear of her and made again for another ship's new risk "
             f"(t={for_another[2]:.0f} s)"
         )
-    return Check(
-        "8(b)", "not taken back and made again", passed, margin, unit, ctx.time(at), reason
-    )
+    return Check(*MADE_AGAIN, passed, margin, unit, ctx.time(at), reason)
 
 
 def made_again(encounter: Encounter) -> bool:
     """Did ``encounter`` fail 8(b) by an alteration taken back and made again?"""
-    return any(
-        c.rule == "8(b)" and c.name == "not taken back and made again" and not c.passed
-        for c in encounter.checks
-    )
+    return any((c.rule, c.name) == MADE_AGAIN and not c.passed for c in encounter.checks)
 
 
 def made_again_for_another(
