@@ -7,7 +7,10 @@ from __future__ import annotations
 import itertools
 import math
 
+import msgspec
+
 from tests.helm_sim import Ship, alteration_deg, const, simulate
+from usv_wire.scenario import Colav
 
 
 def turned(c) -> float:
@@ -60,18 +63,22 @@ def test_rule_2b_stops_when_nothing_else_keeps_the_safe_distance():
 def test_a_departure_to_the_other_side_is_held_not_taken_in_turns_with_the_rules():
     """A ship crossing from starboard on a collision course (1.5 km off on each axis, 270 deg at
     5 m/s, as the USV's 5 m/s north: both at the same point at 300 s); the USV gives way to
-    starboard, and at 120 s she turns the wrong way, 90 deg to port, towards it. No starboard
-    course then keeps her safe distance, even across her bow, and the USV departs to port under
-    rule 2(b) (turned 70 deg at 100 s, she is passed 700 m off by going on round to starboard
-    ahead of her, which rule 15 forbids only where the circumstances admit). On the
+    starboard, and at 120 s she turns the wrong way, 90 deg to port, towards it. With a further
+    action bounded as the action is (120 deg: the default table goes on round, the test after
+    the next), no starboard course then keeps her safe distance, even across her bow, and the
+    USV departs to port under rule 2(b) (turned 70 deg at 100 s, she is passed 700 m off by
+    going on round to starboard ahead of her, which rule 15 forbids only where the
+    circumstances admit). On the
     helm of stop 26 the departure's course, held as a negative alteration to starboard, vetoed
     nothing: the next tick went back to the rules' side, and the two took turns every second
     (75 changes of command, passing 523 m; sample-2201-0050: 5 and 255 deg every 0.3 s). The
     departure is held: a handful of jumps of the command in the run (more than 5 deg, or of
     speed; not one per tick, nor the path's degree-by-degree way back), and she passes beyond
     her safe distance (500 m)."""
+    colav = Colav()
+    bounded = msgspec.structs.replace(colav.crossing, further_max_alteration_deg=120.0)
     ship = Ship(1, 1500.0, 1500.0, lambda t: 270.0 if t < 120.0 else 180.0, const(5.0))
-    run = simulate([ship], 700)
+    run = simulate([ship], 700, msgspec.structs.replace(colav, crossing=bounded))
     assert any("rule 2(b)" in c.reason for _, c in run.commands)
     commands = [(turned(c), c.speed_m_s) for _, c in run.commands]
     jumps = sum(
@@ -98,6 +105,26 @@ def test_a_departure_keeps_the_side_the_rules_ask_where_that_side_is_safe():
     after = [c for t, c in run.commands if 100.0 <= t < 200.0]
     assert after and all(turned(c) > 40.0 for c in after), sorted({round(turned(c)) for c in after})
     assert run.min_separation(1) > 500.0 and run.min_separation(2) > 500.0
+
+
+def test_a_further_action_goes_on_round_to_the_side_of_the_action_before_any_departure():
+    """The crossing ship of the test before the last, on the default table: at 120 s she turns
+    90 deg to port, towards the USV on 040 (worked by hand: the USV at (474, 347) m, she at
+    (1500, 900) heading 180 at 5 m/s; held on, she passes 168 m off in 123 s). Going on round
+    to starboard to 125 deg (85 deg more, 125 off the course steered at first risk: beyond the
+    120 an action may be, within the 160 a further one may) passes her 655 m off in 209 s. The
+    helm bounded further actions as the action and so departed to port under rule 2(b) for a
+    risk 2 minutes off (falsify-colregs-1-0094, 0257 and 30 more of 500 in that class: 160 to
+    200 deg to port for head-on ships that had turned towards the USV's side). No departure, no
+    alteration to port of the course steered at first risk, and she passes beyond 500 m."""
+    ship = Ship(1, 1500.0, 1500.0, lambda t: 270.0 if t < 120.0 else 180.0, const(5.0))
+    run = simulate([ship], 700)
+    acting = give_way_commands(run)
+    assert acting and not any("rule 2(b)" in c.reason for _, c in acting)
+    assert all(turned(c) >= -2.0 for _, c in acting), sorted({round(turned(c)) for _, c in acting})
+    after = [turned(c) for t, c in acting if 125.0 <= t < 300.0]
+    assert after and min(after) > 120.0, sorted(set(round(a) for a in after))
+    assert run.min_separation(1) > 500.0
 
 
 def test_a_further_action_for_a_ship_at_risk_again_is_one_that_ends_it():

@@ -41,17 +41,20 @@ def test_a_head_on_at_10_m_s_each_is_never_answered_by_a_turn_to_port():
 
 
 def test_a_further_action_with_no_room_left_to_starboard_is_by_speed_not_a_departure():
-    """Rule 8(e), worked by hand: with alterations bounded at 60 deg, the USV alters 35 deg for
-    a head-on ship 5 km off; at t = 200 s she turns 45 deg to her port, towards the side the
-    USV went, and the risk is there again. A further substantial alteration (35 deg more, 70
-    in all) is beyond the bound, so the one further action the rules leave is a substantial
-    reduction of speed (to 0.45 of the planned speed or less), held until she is past. The
-    helm before vetoed every candidate at the level of the rules and departed under rule
-    2(b), 80 deg to port across her bow (sample-2201-0119: 155 deg to port, her CPA 25
-    minutes off)."""
+    """Rule 8(e), worked by hand: with alterations bounded at 60 deg (further ones too), the
+    USV alters 35 deg for a head-on ship 5 km off; at t = 200 s she turns 45 deg to her port,
+    towards the side the USV went, and the risk is there again. A further substantial
+    alteration (35 deg more, 70 in all) is beyond the bound, so the one further action the
+    rules leave is a substantial reduction of speed (to 0.45 of the planned speed or less),
+    held until she is past. The helm before vetoed every candidate at the level of the rules
+    and departed under rule 2(b), 80 deg to port across her bow (sample-2201-0119: 155 deg to
+    port, her CPA 25 minutes off)."""
     colav = Colav()
     colav = msgspec.structs.replace(
-        colav, head_on=msgspec.structs.replace(colav.head_on, max_alteration_deg=60.0)
+        colav,
+        head_on=msgspec.structs.replace(
+            colav.head_on, max_alteration_deg=60.0, further_max_alteration_deg=60.0
+        ),
     )
     ship = Ship(7, 5000.0, 0.0, lambda t: 180.0 if t < 200.0 else 135.0, const(5.0))
     run = simulate([ship], 900, colav)

@@ -165,10 +165,14 @@ class GiveWayRule(_Table, frozen=True):
     the planned speed where the rule allows a speed action), at most ``max_alteration_deg``, and
     once made is eased by no more than ``hold_tolerance_deg`` before she is past and clear (the
     ship overtaking: except onto a course on which she is no risk at all, once the action has
-    been held ``hold_s``: rule 8(b), long enough to be seen)."""
+    been held ``hold_s``: rule 8(b), long enough to be seen). A further action, for a ship at
+    risk again after the action (she turned towards the side the own ship went), may carry the
+    alteration on to ``further_max_alteration_deg``: round to that side, turning away to put
+    her astern, before any departure to the other side under rule 2(b)."""
 
     min_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=90.0)] = 35.0
     max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, le=180.0)] = 120.0
+    further_max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=180.0)] = 160.0
     speed_fraction: Annotated[float, msgspec.Meta(gt=0.0, lt=1.0)] = 0.45
     hold_tolerance_deg: NonNeg = 2.0
     hold_s: NonNeg = 60.0

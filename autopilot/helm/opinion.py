@@ -84,6 +84,7 @@ class Flag(enum.Enum):
 
     KEEPING_FOR = "keeping her course and speed for this ship (rule 17(a)(i))"
     ACTING_FOR = "acting as the stand-on ship for this ship (rule 17(a)(ii) or 17(b))"
+    FURTHER_DUE = "a further action is due for this ship, at risk again after the action"
 
 
 Post = tuple[Flag, int]  # a flag and the ship it is about

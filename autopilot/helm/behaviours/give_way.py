@@ -13,13 +13,18 @@ built with its own table of ``[colav]``:
 Each vetoes, for its ships: an alteration to the wrong side of the course the own ship steered
 when the risk arose; while the risk on that course remains, any action short of substantial
 (``min_alteration_deg``, or ``speed_fraction`` of the planned speed where the rule allows a
-speed action); once the action is made, taking it back by more than ``hold_tolerance_deg`` (or
-the speed back above what was taken off) before the ship is past and clear: it is held, or
-goes further the same way, never eased and made again (rule 8(b): the other ship must be able
-to read it; rule 8(d); the ship overtaking may ease it to a course that carries no risk at all,
-or she would never be past, and then holds the eased course); crossing her course line less
-than her safe distance ahead of her where the rule forbids crossing ahead. All bind at the
-levels of the rules themselves and are dropped only under rule 2(b).
+speed action), and beyond ``max_alteration_deg``; with her at risk again after it, a further
+action that does not end the risk (substantial where the circumstances admit, on round to
+``further_max_alteration_deg``, or by speed); once the action is made, taking it back by
+more than ``hold_tolerance_deg`` (or the speed back above what was taken off) before the ship
+is past and clear: it is held, or goes further the same way, never eased and made again (rule
+8(b): the other ship must be able to read it; rule 8(d); the ship overtaking may ease it to a
+course that carries no risk at all, or she would never be past, and then holds the eased
+course); crossing her course line less than her safe distance ahead of her where the rule
+forbids crossing ahead. All bind at the levels of the rules themselves and are dropped only
+under rule 2(b), but for what the rules ask "if the circumstances of the case admit" (not
+across her bow, rule 15; a further action large enough to be readily apparent, rule 8(b)),
+which yields first, where no course keeps it.
 
 Each remembers, per ship, what it has done about her (:class:`Manoeuvre`): nothing yet, or an
 action made to a side and held at the largest alteration (and lowest speed) so far."""
@@ -44,9 +49,11 @@ from autopilot.helm.opinion import (
     MAY_YIELDS,
     SIDE_TOLERANCE_RAD,
     Choice,
+    Flag,
     HelmContext,
     Opinion,
     Picture,
+    Post,
     leaning_to_starboard,
 )
 from usv_wire.scenario import GiveWayRule
@@ -60,6 +67,9 @@ KEPT_DEG = 5.0  # a course within this of another is that course kept (no action
 WAIT_RANGE_SAFES = 3.0
 #: The least room an ease leaves beyond the distance that re-opens the risk, of that distance
 EASE_ROOM_FRACTION = 0.1
+#: A further action for a ship at risk again costs this much per 180 deg beyond the alteration
+#: held (twice the path's weight: the least further action that ends the risk is preferred)
+FURTHER_WEIGHT = 2.0
 
 
 class Stage(enum.Enum):
@@ -126,6 +136,18 @@ class GiveWay(Quiet):
     def engaged(self) -> set[int]:
         return {m for m, x in self.manoeuvres.items() if x.stage is Stage.HOLDING}
 
+    def flags(self, picture: Picture) -> set[Post]:
+        """A further action due for a ship at risk again after the action: every give-way unit
+        then lets the action it holds go on round to ``further_max_alteration_deg`` (read on
+        the risk of rule 7: while the flags are gathered, none yet says whether the own ship
+        stands on for another)."""
+        out: set[Post] = set()
+        for e in self.mine(picture):
+            m = self.manoeuvres.get(e.mmsi)
+            if m is not None and m.side != 0.0 and self.at_risk_again(picture, e, m):
+                out.add((Flag.FURTHER_DUE, e.mmsi))
+        return out
+
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out: list[Opinion] = []
         for e in self.mine(ctx):
@@ -142,6 +164,11 @@ class GiveWay(Quiet):
             m = self.manoeuvres.setdefault(e.mmsi, Manoeuvre())
             c = ctx.contacts[e.mmsi]
             m.pressed |= c.now.closing and presses(c)  # (opening, her TCPA is negative)
+            # a further action (she at risk again) is a new one: the speed chosen for it is the
+            # speed held from there, though faster than the one held before (sped up from a
+            # slow-down made for another ship to go further round, it was held to the slow
+            # speed again at the next tick, and no course was left: falsify-colregs-1-0274)
+            again = m.side != 0.0 and self.at_risk_again(ctx, e, m)
             alteration = e.alteration_rad(choice.course_rad)
             if m.side == 0.0 and abs(alteration) >= minimum - 1e-6:
                 m.side, m.made_s, m.held_rad = (
@@ -180,7 +207,7 @@ class GiveWay(Quiet):
                     )
             m.slowest_m_s = (
                 choice.speed_m_s
-                if choice.level >= DEPARTURE
+                if choice.level >= DEPARTURE or again
                 else min(m.slowest_m_s, choice.speed_m_s)
             )
             planned = ctx.planned_speed_m_s
@@ -204,7 +231,7 @@ class GiveWay(Quiet):
         now, passing = passing_m(ctx.own.ne, v, c, r.tcpa_s, r.widen_by_sigma, r.own_drift_m_s)
         return now.closing and (passing < r.dcpa_m or now.range_m < r.inner_range_m)
 
-    def at_risk_again(self, ctx: HelmContext, e: Encounter, m: Manoeuvre) -> bool:
+    def at_risk_again(self, ctx: Picture, e: Encounter, m: Manoeuvre) -> bool:
         """Is there risk on the motion steered now (after the action was made)? Inside
         :func:`reclear_m`: below the distance the passing must keep, with room for hysteresis;
         while the own ship stands on for another ship, the firm risk of
@@ -239,10 +266,10 @@ class GiveWay(Quiet):
     def _opinions(self, ctx: HelmContext, e: Encounter, m: Manoeuvre) -> list[Opinion]:
         t, s = self.table, ctx.space
         alteration = s.alteration_rad(e.reference_rad)
-        minimum, maximum = math.radians(t.min_alteration_deg), math.radians(t.max_alteration_deg)
+        minimum = math.radians(t.min_alteration_deg)
         planned = ctx.planned_speed_m_s
         slow = s.speed_m_s <= t.speed_fraction * planned + 1e-6
-        veto = np.abs(alteration) > maximum
+        veto = np.abs(alteration) > self.bound_rad(m, ctx.flagged(Flag.FURTHER_DUE))
         why = [f"rule {self.situation.rule} ({e.mmsi}, {self.situation.label})"]
         # (the side held, once one is: after a departure to port under rule 2(b), port)
         side = m.side if m.side != 0.0 else (1.0 if self.starboard_only else 0.0)
@@ -261,9 +288,16 @@ class GiveWay(Quiet):
                 wide = max(2.0 * top - again, (1.0 + EASE_ROOM_FRACTION) * again)
                 eased &= (p.risk_passing_m < wide) | (p.tcpa_s > r.tcpa_s)
             veto |= eased
-        if m.slowed:
-            veto |= s.speed_m_s > m.slowest_m_s + SPEED_HOLD_FRACTION * planned
+        speed_held = (
+            s.speed_m_s > m.slowest_m_s + SPEED_HOLD_FRACTION * planned
+            if m.slowed
+            else np.zeros(len(s), dtype=bool)
+        )
         cost = None
+        small = None
+        again_at_risk = m.side != 0.0 and self.at_risk_again(ctx, e, m)
+        if not again_at_risk:
+            veto |= speed_held
         if m.side == 0.0 and self.still_at_risk(ctx, e):
             size = side * alteration if side != 0.0 else np.abs(alteration)
             enough = size >= minimum - 1e-6
@@ -273,7 +307,7 @@ class GiveWay(Quiet):
             why.append("a substantial action")
             if side == 0.0:
                 cost = leaning_to_starboard(alteration)
-        elif m.side != 0.0 and self.at_risk_again(ctx, e, m):
+        elif again_at_risk:
             # she changed (or the passing narrowed): a further substantial action, the same way,
             # or a substantial reduction of speed (rule 8(e)) whatever the rule's own action
             # was: 110 deg to starboard for a head-on ship that then turned the wrong way, a
@@ -285,7 +319,26 @@ class GiveWay(Quiet):
             # and one that ends it: a further action that leaves her at risk again is asked
             # for again at the next tick, 30 deg further each time (a USV went 40, 120 and, at
             # rule 2(b), 275 deg in five seconds for a crossing ship that had turned towards it)
-            veto |= ~enough | self.leaves_at_risk(ctx, e)
+            veto |= self.leaves_at_risk(ctx, e)
+            # large enough to be readily apparent "if the circumstances of the case admit"
+            # (rule 8(b)): where no course that much further round is left, a smaller further
+            # action that ends the risk comes before any departure (40 deg to starboard for a
+            # head-on ship and a ship crossing from starboard, an overtaker close on its
+            # starboard quarter, no course 35 deg further round kept the overtaker's safe
+            # distance, and the USV departed to port under rule 2(b), round to 250 deg; 5 deg
+            # more ended the risk, and a substantial action followed when the overtaker had
+            # drawn ahead: falsify-colregs-1-0465)
+            # (and so is the speed held, where the course alone ends it: slowed to 1.4 m/s
+            # for an overtaker that would not keep clear, 115 deg to starboard, a head-on ship
+            # at risk again was passed 2 km off 35 deg further round at full speed, and none at
+            # the speed held; the USV departed to port: falsify-colregs-1-0274)
+            small = ~enough | speed_held
+            # the least further action that ends it: beyond 90 deg off the path, the path's
+            # cost falls again as the course comes round, and a USV at 75 deg for a head-on
+            # ship that turned towards it went on round to 160, running before her and a
+            # second ship that had turned with her, which then never drew past
+            beyond = np.maximum(m.side * alteration - m.held_rad, 0.0)
+            cost = FURTHER_WEIGHT * beyond / math.pi
             why.append("at risk again: a further substantial action")
         elif m.side != 0.0:
             why.append("held until past and clear")
@@ -331,7 +384,15 @@ class GiveWay(Quiet):
             applies_from=duty.applies_from,
             why=f"{why[0]}: not across her bow if the circumstances admit",
         )
-        duties = [duty] if crossing is None else [duty, ahead]
+        further = Opinion(
+            f"rule {self.situation.rule} further {e.mmsi}",
+            self.situation.rule,
+            veto=small,
+            relax=MAY_YIELDS,
+            applies_from=duty.applies_from,
+            why=f"{why[0]}: a further action readily apparent if the circumstances admit",
+        )
+        duties = [duty, *(o for o in (ahead, further) if o.veto is not None)]
         if not waits:
             return duties
         # while it waits, the own ship keeps the course steered at first risk or makes the
@@ -354,6 +415,23 @@ class GiveWay(Quiet):
             why=f"{why[0]}: waits; no partial action meanwhile",
         )
         return [*duties, meanwhile]
+
+    def bound_rad(self, m: Manoeuvre, further_due: bool) -> float:
+        """The largest alteration allowed: ``max_alteration_deg`` for the action, and once it
+        is made, the alteration held if larger; while a further action is due (for this ship
+        or another, :meth:`flags`), ``further_max_alteration_deg``: on round to the side of
+        the action, turning away. Bounded at the action's, a USV 115 deg to starboard for a
+        head-on ship that then turned the wrong way, towards it, had no further action left but
+        a speed the faster ship would not let clear, and departed under rule 2(b) 160 to 200 deg
+        to port with her CPA up to 24 minutes off (falsify-colregs-1-0094, 0257 and 30 more of
+        500), the actions held for the other ships bounding it too; bounded so while none was
+        due, an action under rule 17(a)(ii) for an overtaker went on round to 155 deg, beyond
+        the action held for a ship crossing from starboard (sample-4242-0011)."""
+        t = self.table
+        if m.side == 0.0:
+            return math.radians(t.max_alteration_deg)
+        bound = t.further_max_alteration_deg if further_due else t.max_alteration_deg
+        return max(math.radians(bound), m.held_rad + 1e-6)
 
     def crossing_ahead(self, ctx: HelmContext, e: Encounter) -> np.ndarray | None:
         """The candidates that cross her course line ahead of her, or less than her safe
