@@ -144,6 +144,23 @@ From the samples of stop 29 (2026-12-24, standard 16):
   exemption holds only while she is kept for. Not lawful yet (17(a)(ii) "not making it worse",
   15): an expected failure; ``test_a_falsified_case_keeps_clear`` holds its passing. It
   arrives since rule 15's "not across her bow" yields before rule 2(b) does (stop 30).
+
+From the falsifier of stop 30 (2026-12-25, standard 19; its largest region, rule 14 "no
+alteration to port" in 43 of 500 runs, most a further action for a ship at risk again):
+
+* ``falsify-colregs-1-0289``: an overtaker close on the starboard quarter who stops, a head-on
+  ship that turns 45 deg the wrong way, and a ship crossing from starboard: 80 deg to starboard
+  for the head-on ship and the crossing one, at risk again, the further action was bounded at
+  the 120 deg an action may come to (for the ships whose actions were held, too), and the USV
+  departed to port under rule 2(b) with the CPA minutes off (rules 14 and 15). A further action
+  goes on round to ``further_max_alteration_deg`` (160; ``test_helm``'s further action round
+  to the side of the action).
+* ``falsify-colregs-1-0465``: an overtaker close on the starboard quarter making a late
+  manoeuvre, a head-on ship, and a ship crossing from starboard at risk again after 40 deg: no
+  course 35 deg further round kept the overtaker's safe distance, and the USV departed to port,
+  round to 250 deg. A further action need be large enough to be readily apparent only "if the
+  circumstances of the case admit" (rule 8(b)): 5 deg more ended the risk, and a substantial
+  action followed when the overtaker had drawn ahead.
 """
 
 from __future__ import annotations
@@ -203,6 +220,7 @@ SLOW = {
     "falsify-colregs-1-0124",
     "sample-4242-0086",
     "grid_multi2_overtaking_headon",
+    "falsify-colregs-1-0289",  # test_helm's further action round to the side of the action
 }
 
 
