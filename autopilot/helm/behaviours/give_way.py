@@ -370,28 +370,28 @@ class GiveWay(Quiet):
             applies_from=CONFLICTING_DUTIES if waits else ALL_RULES,
             why=": ".join(why),
         )
+
+        def admitted(name: str, veto: np.ndarray | None, what: str) -> Opinion:
+            """What a rule asks "if the circumstances of the case admit": it yields (at
+            ``MAY_YIELDS``) before rule 2(b) drops the rules."""
+            return Opinion(
+                f"rule {self.situation.rule} {name} {e.mmsi}",
+                self.situation.rule,
+                veto=veto,
+                relax=MAY_YIELDS,
+                applies_from=duty.applies_from,
+                why=f"{why[0]}: {what} if the circumstances admit",
+            )
+
         # rule 15 asks her to avoid crossing ahead "if the circumstances of the case admit": where
         # no course keeps every rule and the distance, crossing her course line ahead of her at
         # the safe distance (8(d) still binds) comes before the side rules that rule 2(b) would
         # drop (a ship from starboard that turned 44 deg the wrong way left the USV every
         # starboard course ahead of her, and it turned 85 deg to port, towards a ship on its
-        # port side it stood on for: sample-4242-0126)
-        ahead = Opinion(
-            f"rule {self.situation.rule} ahead of {e.mmsi}",
-            self.situation.rule,
-            veto=crossing,
-            relax=MAY_YIELDS,
-            applies_from=duty.applies_from,
-            why=f"{why[0]}: not across her bow if the circumstances admit",
-        )
-        further = Opinion(
-            f"rule {self.situation.rule} further {e.mmsi}",
-            self.situation.rule,
-            veto=small,
-            relax=MAY_YIELDS,
-            applies_from=duty.applies_from,
-            why=f"{why[0]}: a further action readily apparent if the circumstances admit",
-        )
+        # port side it stood on for: sample-4242-0126); and rule 8(b) a further action large
+        # enough to be readily apparent (see ``small`` above)
+        ahead = admitted("ahead of", crossing, "not across her bow")
+        further = admitted("further", small, "a further action readily apparent")
         duties = [duty, *(o for o in (ahead, further) if o.veto is not None)]
         if not waits:
             return duties
