@@ -66,3 +66,26 @@ def test_a_further_action_with_no_room_left_to_starboard_is_by_speed_not_a_depar
     held = [c.speed_m_s for t, c in acting if t >= t_again]
     assert max(held) <= 0.45 * 5.0 + 0.05 * 5.0 + 1e-6, max(held)  # held, not taken back
     assert run.min_separation(7) >= 500.0
+
+
+def test_a_head_on_duty_does_not_wait_while_the_own_ship_stands_on_for_an_overtaker():
+    """Worked by hand: a ship 8 km ahead coming at 5 m/s to the USV's 5 m/s north closes at 10
+    m/s, her CPA 800 s off (beyond the 720 s from which a duty presses); a ship overtaking from
+    the starboard quarter, 800 m astern and 400 m to starboard at 7 m/s on 355 deg, holds a
+    course that would pass 146 m off in 428 s. The USV stands on for the overtaker (17(a)(i))
+    and gives way to the head-on ship (14): the give-way duty comes first, and an overtaker
+    must keep out of the way of a ship that alters for traffic ahead (rule 13(a),
+    "notwithstanding" the rules of Part B), so the action for the head-on ship is made at the
+    first decision, not when her CPA is 12 minutes off (the helm before waited until t = 81 s,
+    the overtaker 70 s nearer; in the falsifier's runs the wait ended with no starboard course
+    clear of the overtaker and a turn to port towards the head-on ship, 0089, 0162, 0163,
+    0456). Substantial, to starboard, never to port until she is past; the overtaker, who
+    holds on, passed beyond the extremis distance."""
+    overtaker = Ship(1, -800.0, 400.0, const(355.0), const(7.0))
+    head_on = Ship(2, 8000.0, 150.0, const(180.0), const(5.0))
+    run = simulate([overtaker, head_on], 900)
+    t_first, first = run.first(lambda c: c.behaviour.startswith("give-way"))
+    assert t_first <= 20.0 and turned(first) >= 30.0, (t_first, turned(first), first.reason)
+    acting = [(t, c) for t, c in run.commands if t < 800.0 and c.behaviour != "los"]
+    assert all(turned(c) >= -2.0 for _, c in acting), sorted({round(turned(c)) for _, c in acting})
+    assert run.min_separation(2) >= 500.0 and run.min_separation(1) > 300.0

@@ -20,6 +20,7 @@ import numpy as np
 
 from autopilot.colregs.contact import Contact, Motion, OwnState
 from autopilot.colregs.encounters import Encounter
+from autopilot.colregs.situations import Situation
 from autopilot.guidance import LosOutput
 from autopilot.helm.space import Prediction, Space
 from usv_wire.scenario import Colav
@@ -110,6 +111,17 @@ class Picture:
     def standing_on(self) -> bool:
         """Does the own ship keep her course and speed for some ship (rule 17(a)(i))?"""
         return any(f is Flag.KEEPING_FOR for f, _ in self.flags)
+
+    @property
+    def holding_for_a_crossing(self) -> bool:
+        """Does she keep her course and speed for a ship crossing from port (not one overtaking
+        her, whose duty to keep clear allows for the own ship altering for traffic ahead)?"""
+        return any(
+            f is Flag.KEEPING_FOR
+            and m in self.encounters
+            and self.encounters[m].situation is Situation.CROSSING_STAND_ON
+            for f, m in self.flags
+        )
 
     def flagged(self, flag: Flag, mmsi: int | None = None) -> bool:
         return any(f is flag and (mmsi is None or m == mmsi) for f, m in self.flags)

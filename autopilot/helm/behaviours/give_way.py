@@ -217,13 +217,20 @@ class GiveWay(Quiet):
 
     def still_at_risk(self, ctx: HelmContext, e: Encounter) -> bool:
         """Would the risk still be there on the course and speed steered when it arose? While
-        the own ship stands on for another ship, only a firm risk (passing inside her safe
-        distance on the tracks, not only by their uncertainty) makes her leave that course for
-        this one: a conflict of duties is not to be made out of a doubtful risk."""
+        the own ship stands on for a ship crossing from port, only a firm risk (passing inside
+        her safe distance on the tracks, not only by their uncertainty) makes her leave that
+        course for this one: a conflict of duties is not to be made out of a doubtful risk.
+        Standing on for a ship overtaking her, she acts for this one as she would alone: the
+        overtaker must keep out of the way of a ship that alters for traffic ahead (rule 13(a),
+        "notwithstanding" the rules of Part B), and the give-way duty waited while she stood on,
+        an overtaker closed on the starboard quarter, and when it pressed no starboard course
+        kept the overtaker's safe distance: the USV turned to port under rule 2(b) or acting for
+        the overtaker, towards a head-on ship 10 to 15 minutes off (falsify-colregs-1-0089,
+        0162, 0163, 0456; an examiner's ruling: the waiting was the fault)."""
         c = ctx.contacts[e.mmsi]
         v = velocity(e.reference_rad, e.reference_speed_m_s)
         r = ctx.colav.risk
-        if ctx.standing_on:
+        if ctx.holding_for_a_crossing:
             # and only once it presses: a give-way action is early enough at 12 minutes, and
             # leaving the course kept for one ship for another 18 minutes off would trade a
             # duty of now for one that can wait (and that the examiner does not yet see)
@@ -343,8 +350,8 @@ class GiveWay(Quiet):
         elif m.side != 0.0:
             why.append("held until past and clear")
         crossing = self.crossing_ahead(ctx, e)
-        # standing on for another ship, a duty that does not press yet waits (binds only once
-        # the stand-on course yields, as for a conflict of duties)
+        # standing on for a ship crossing from port, a duty that does not press yet waits (binds
+        # only once the stand-on course yields, as for a conflict of duties; not for an overtaker)
         # and so does the ship overtaking, while the CPA is that far off: at a few knots of
         # closing a slow ship is in hand 25 minutes before it, and a side chosen then is
         # chosen before the ships coming the other way are in sight (a USV that overtook to
@@ -355,7 +362,7 @@ class GiveWay(Quiet):
         # ahead while she stood on for another was late by rule 16 (four falsified runs; the
         # give-way duty comes first, duties.py)
         waits = (
-            (ctx.standing_on or self.waits_while_far)
+            (ctx.holding_for_a_crossing or self.waits_while_far)
             and m.side == 0.0
             and not m.pressed
             and not presses(ctx.contacts[e.mmsi])
