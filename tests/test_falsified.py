@@ -99,7 +99,9 @@ From the falsifier and the samples of stop 26 (2026-12-24, standard 16):
   the USV waited five minutes: late by rule 16. A duty waits for its CPA only while she is
   three safe distances off or more.
 
-``0481`` is lawful on this stop's helm and still does not arrive in time (an expected failure).
+``0481`` is lawful on this stop's helm and still does not arrive in time (an expected failure;
+it arrives since a give-way duty no longer waits while the USV stands on for an overtaker, stop
+31).
 On the intermediate helms of stop 26 it arrived but failed 8(b) by 5 deg (with the mean
 heading as the settled course: -327 m on 8(d)): a trap of three ships, two stopping, whose
 outcome turns on a few metres.
@@ -185,7 +187,6 @@ CASES = [
 NOT_ARRIVING = {
     "falsify-colregs-1-0039",
     "falsify-colregs-1-0413",
-    "falsify-colregs-1-0481",
     "sample-4242-0181",
 }
 #: The cases not lawful yet (see above), each an expected failure, strict
