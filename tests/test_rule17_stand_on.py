@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from autopilot.colregs.contact import Target
+from autopilot.helm.opinion import to_port
 from tests.helm_sim import Ship, alteration_deg, const, simulate, steps
 from usv_wire.scenario import Colav, Risk
 
@@ -35,6 +36,17 @@ def test_the_stand_on_ship_keeps_course_then_acts_to_starboard():
     assert c.tcpa_s is not None and 60.0 < c.tcpa_s < 200.0
     assert turned(c) > 0.0
     assert run.min_separation(7) > 150.0
+
+
+def test_a_course_reversed_is_a_turn_to_port_as_much_as_to_starboard():
+    """180 deg off the course kept is reached by whichever way she turns: 17(c)'s "no turn to
+    port" vetoes it (read +179.9 where the course kept lay 0.1 deg to port, a stand-on USV
+    reversed her course with a ship on her port side, 180 deg to port by her wake:
+    falsify-colregs-1-0447 of stop 32). Within 2 deg of her course, neither side."""
+    alteration = np.radians([-3.0, -1.0, 1.0, 90.0, 177.0, 179.0, 180.0, -180.0, -179.0])
+    assert to_port(alteration).tolist() == [
+        True, False, False, False, False, True, True, True, True
+    ]  # fmt: skip
 
 
 def test_rule_17b_binds_whatever_the_give_way_ship_does():

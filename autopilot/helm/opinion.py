@@ -48,6 +48,15 @@ PORT_COST = 0.1
 SIDE_TOLERANCE_RAD = np.radians(2.0)
 
 
+def to_port(alteration_rad: np.ndarray) -> np.ndarray:
+    """Is each alteration (+ starboard) a turn to port: beyond the side tolerance to port, or a
+    course reversed, which she comes to by whichever way she turns (+180 and -180 are one
+    course: read as a starboard turn where the course measured from lay 0.1 deg to port, a
+    stand-on USV reversed her course with a ship on her port side, 180 deg to port by her
+    wake, 17(c): falsify-colregs-1-0447 of stop 32)."""
+    return (alteration_rad < -SIDE_TOLERANCE_RAD) | (alteration_rad > np.pi - SIDE_TOLERANCE_RAD)
+
+
 def leaning_to_starboard(alteration_rad: np.ndarray) -> np.ndarray:
     """The cost of each candidate's side, from its alteration (+ starboard) off the course the
     side is chosen from: ``PORT_COST`` to port, nothing to starboard or on it."""

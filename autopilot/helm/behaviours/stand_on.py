@@ -43,6 +43,7 @@ from autopilot.helm.opinion import (
     Picture,
     Post,
     leaning_to_starboard,
+    to_port,
 )
 from autopilot.helm.space import wrap_pi_array
 from usv_wire.scenario import StandOn as StandOnTable
@@ -257,7 +258,7 @@ class StandOn(Quiet):
                 Opinion(
                     f"rule 17(c) {e.mmsi}",
                     "17(c)",
-                    veto=alteration < -SIDE_TOLERANCE_RAD,
+                    veto=to_port(alteration),
                     relax=DEPARTURE,
                     applies_from=CONFLICTING_DUTIES,
                     why=f"rule 17(c) ({e.mmsi}): no turn to port for a ship on the port side",
@@ -334,7 +335,7 @@ class StandOn(Quiet):
         bounds = np.abs(alteration) > math.radians(t.max_alteration_deg)  # no round turns
         if e.situation is Situation.CROSSING_STAND_ON and st.side >= 0.0:  # 17(c) (not once
             # a departure to port under rule 2(b) is the action held)
-            bounds |= alteration < -SIDE_TOLERANCE_RAD
+            bounds |= to_port(alteration)
         if st.side != 0.0:  # held until past and clear, never back across
             bounds |= st.side * alteration < st.held_rad - HOLD_TOLERANCE_RAD
             bounds |= st.side * alteration < -SIDE_TOLERANCE_RAD
