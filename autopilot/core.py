@@ -10,14 +10,41 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from autopilot.planner import Command, OwnState, Planner, Target, make_planner
 from autopilot.tracking.filters import Estimate, Measurement, Noise
-from autopilot.tracking.tracker import Tracker
+from autopilot.tracking.tracker import Track, Tracker
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Ais, Colav
 from usv_wire.schemas import AisPosition, AisStatic, Decision, Tracks, TrackState
 
 KN = 1852.0 / 3600.0
+
+
+#: A Class B "CS" station reports every 30 s above 2 kn and every 3 min at 2 kn or less, the
+#: interval set by her speed at each report (Table I): once her next slot is missed, she may
+#: have lost reports or slowed to a crawl, and her track cannot say which (it runs on at the
+#: speed she last gave). An overtaker who stopped ahead of the USV as two of her reports were
+#: lost was predicted on at 6.4 m/s for 240 s, 1.2 km past where she lay, and passed 95 m off
+#: (falsify-colregs-1-0132 of stop 32). A Class A station under way reports every 10 s however
+#: slow: her silence is reports lost, and her next report shows a stop.
+CLASS_B_FAST_S = 30.0
+CLASS_B_SLOW_M_S = 2.0 * 1852.0 / 3600.0
+SLOT_GRACE_S = 5.0  # a slot this late is not yet missed (the stations' jitter, the channel)
+#: Where she may lie once stopped: about her last report, give or take the way she carries
+#: (a coaster stopping from 6 m/s runs on a few hundred metres)
+STOPPING_SPREAD_M = 150.0
+
+
+def overdue_b(track: Track) -> bool:
+    """Has a Class B ship under way missed the slot her last report set?"""
+    sog = track.reported_sog_m_s
+    return (
+        sog is not None
+        and sog > CLASS_B_SLOW_M_S
+        and track.age_s(track.t_s) > CLASS_B_FAST_S + SLOT_GRACE_S
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,6 +83,7 @@ class AutopilotCore:
         #: What the position reports say of each ship's navigational status, and the static
         #: reports of her length (types 5 and 24: bow + stern), by MMSI.
         self.nav_status: dict[int, int] = {}
+        self.class_b: dict[int, bool] = {}  # by the type of her last position report
         self.length_m: dict[int, float] = {}
 
     def measurement(self, report: AisPosition) -> Measurement:
@@ -70,6 +98,8 @@ class AutopilotCore:
         outcome = self.tracker.update(report.mmsi, self.measurement(report))
         if report.nav_status is not None and outcome != "own_ship":
             self.nav_status[report.mmsi] = report.nav_status
+        if outcome != "own_ship":
+            self.class_b[report.mmsi] = report.msg_type in (18, 19)
         return outcome
 
     def on_static(self, report: AisStatic) -> None:
@@ -98,10 +128,18 @@ class AutopilotCore:
         return self.tracker.estimates()
 
     def targets(self) -> dict[int, Target]:
-        return {
-            mmsi: Target(mmsi, est, self.nav_status.get(mmsi), self.length_m.get(mmsi))
-            for mmsi, est in self.estimates().items()
-        }
+        out = {}
+        for mmsi, est in self.estimates().items():
+            track = self.tracker.tracks[mmsi]
+            stopped = None
+            if self.class_b.get(mmsi, False) and overdue_b(track):
+                last = track.filter.estimate()
+                spread = np.eye(2) * STOPPING_SPREAD_M**2
+                stopped = Estimate(last.north_m, last.east_m, 0.0, 0.0, last.position_cov + spread)
+            out[mmsi] = Target(
+                mmsi, est, self.nav_status.get(mmsi), self.length_m.get(mmsi), stopped
+            )
+        return out
 
     def tracks_message(self, t_s: float) -> Tracks:
         states = []

@@ -64,6 +64,9 @@ class Target:
     estimate: Estimate
     nav_status: int | None = None
     length_m: float | None = None
+    #: where she would lie had she stopped at her last report, while her reports are overdue
+    #: (see ``autopilot.core.overdue_b``); None while they are not
+    stopped_at: Estimate | None = None
 
 
 @dataclass(frozen=True, slots=True)

@@ -135,6 +135,28 @@ class Helm:
             out[mmsi] = contact(own, motion, t, sp.distance_m, sp.ship_lengths, sp.default_length_m)
         return out
 
+    def stopped(
+        self,
+        own: OwnState,
+        motion: Motion,
+        targets: dict[int, Target],
+        contacts: dict[int, Contact],
+    ) -> dict[int, Contact]:
+        """Each ship in range whose reports are overdue, as she would lie had she stopped."""
+        sp = self.c.safe_passing
+        return {
+            mmsi: contact(
+                own,
+                motion,
+                dataclasses.replace(t, estimate=t.stopped_at, stopped_at=None),
+                sp.distance_m,
+                sp.ship_lengths,
+                sp.default_length_m,
+            )
+            for mmsi, t in targets.items()
+            if t.stopped_at is not None and mmsi in contacts
+        }
+
     # -- the tick -----------------------------------------------------------------------------
 
     def tick(self, own: OwnState, targets: dict[int, Target]) -> Command:
@@ -181,6 +203,7 @@ class Helm:
             flags=frozenset(),
             engaged=engaged,
             passed=self.book.passed(own.t_s, WAY_BACK_S),
+            stopped=self.stopped(own, motion, targets, contacts),
         )
         flags = frozenset(f for b in self.behaviours for f in b.flags(picture))
         picture = dataclasses.replace(picture, flags=flags)
@@ -280,9 +303,10 @@ class Helm:
             self.c.risk.widen_by_sigma,
             self.c.risk.own_drift_m_s,
         )
-        contacts = picture.contacts
+        contacts, stopped = picture.contacts, picture.stopped
         predictions = dict(zip(contacts, predict(space, list(contacts.values())), strict=True))
-        return HelmContext.of(picture, space, predictions)
+        where = dict(zip(stopped, predict(space, list(stopped.values())), strict=True))
+        return HelmContext.of(picture, space, predictions, where)
 
     @staticmethod
     def admissible(ctx: HelmContext, opinions: list[Opinion]) -> tuple[int, np.ndarray]:

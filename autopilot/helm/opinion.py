@@ -115,6 +115,9 @@ class Picture:
     flags: frozenset[Post]
     engaged: frozenset[int]  # the ships some behaviour has begun to act for
     passed: frozenset[int]  # the ships past and clear not long ago (the way back is near them)
+    #: a ship whose reports are overdue, as she would lie had she stopped at her last report
+    #: (``Target.stopped_at``), by MMSI: only the safe distance is owed to her there
+    stopped: dict[int, Contact]
 
     @property
     def standing_on(self) -> bool:
@@ -147,11 +150,20 @@ class HelmContext(Picture):
 
     space: Space
     predictions: dict[int, Prediction]
+    stopped_predictions: dict[int, Prediction]
 
     @classmethod
-    def of(cls, p: Picture, space: Space, predictions: dict[int, Prediction]) -> HelmContext:
+    def of(
+        cls,
+        p: Picture,
+        space: Space,
+        predictions: dict[int, Prediction],
+        stopped_predictions: dict[int, Prediction],
+    ) -> HelmContext:
         seen = {f.name: getattr(p, f.name) for f in fields(Picture)}
-        return cls(**seen, space=space, predictions=predictions)
+        return cls(
+            **seen, space=space, predictions=predictions, stopped_predictions=stopped_predictions
+        )
 
 
 @dataclass(frozen=True)

@@ -119,6 +119,20 @@ class SafePassing(Quiet):
                     why=f"pass {mmsi} at least {c.safe_m:.0f} m off",
                 )
             )
+        for mmsi, c in ctx.stopped.items():
+            # her reports overdue, she may be lying where she was last heard: not within her
+            # safe distance of there either (closing on it: a course that opens from it makes
+            # nothing worse)
+            p = ctx.stopped_predictions[mmsi]
+            out.append(
+                Opinion(
+                    f"safe passing {mmsi} stopped",
+                    "8(d)",
+                    veto=(p.tcpa_s > 0.0) & (p.risk_passing_m < c.safe_m),
+                    relax=LAST_RESORT,
+                    why=f"pass where {mmsi} was last heard at least {c.safe_m:.0f} m off",
+                )
+            )
         return out
 
     def _steered(self, ctx: HelmContext) -> tuple[np.ndarray, int | None]:
