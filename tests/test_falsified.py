@@ -92,9 +92,12 @@ From the falsifier and the samples of stop 26 (2026-12-24, standard 16):
 * ``falsify-colregs-1-0084`` (an expected failure): standing on for two overtakers, the USV
   keeps as her course a COG sample the sea had swung to 355.8 with her head on 000: a 5 deg
   change of course at once (17(a)(i)). The mean heading over 10 s, as the motion's course or
-  only as the course kept, made this case lawful and the falsifier's cases better, and sent
-  seed 2201 from 4 runs with a violation to 11 (a rule 18 side chosen the other way at the
-  first tick, near-equal costs): not kept.
+  only as the course kept, made this case lawful and sent seed 2201 from 4 runs with a
+  violation to 11 (a rule 18 side chosen the other way at the first tick, near-equal costs):
+  not kept. Nor the command she is settled on as the course every encounter is held to (stop
+  32): this case, ``0106`` and ``0037`` lawful, seed 2201 0 -> 2 runs with a violation and
+  seed 4242 1 -> 5 (2201-0157 acts for a ship from port 15 s earlier, inside the judge's time
+  to act, as on stop 28's form of it).
 * ``falsify-colregs-1-0281``: overtaking a ship 1 km ahead closed at 1 m/s (CPA 16 min off),
   the USV waited five minutes: late by rule 16. A duty waits for its CPA only while she is
   three safe distances off or more.
@@ -163,6 +166,29 @@ alteration to port" in 43 of 500 runs, most a further action for a ship at risk 
   round to 250 deg. A further action need be large enough to be readily apparent only "if the
   circumstances of the case admit" (rule 8(b)): 5 deg more ended the risk, and a substantial
   action followed when the overtaker had drawn ahead.
+
+From the falsifier of stop 32 (2026-12-25, standard 19, on the helm of stop 31, 4a672af):
+
+* ``falsify-colregs-1-0106`` and ``-0037`` (expected failures): standing on for an overtaker
+  (with ships at anchor ahead; with a ship crossing from port), the course kept is the COG of
+  the tick the risk arose, 4.4 deg with her head on 000, and the USV steers it: a change of
+  heading over 5 deg at 34 s, 17(a)(i) (the cause of ``0084``, not fixed: see there).
+* ``falsify-colregs-1-0132``: standing on for two overtakers and a ship from port, one
+  overtaker (Class B, a quarter of the reports lost) stopped ahead of the USV; two reports in a
+  row were lost, then her reporting went to 3 min (under 2 kn), and her track ran on at 6.4
+  m/s for 240 s of silence, 1.2 km past where she lay. The USV, acting for her on that track,
+  passed her 95 m off: a near miss. A Class B ship under way that has missed her slot may be
+  lying where she was last heard, and is passed there at her safe distance too
+  (``test_overdue``): 511 m. Not lawful yet (an expected failure): the port turn under rule
+  2(b) at 772 s, before she stopped, for the ship from port (17(c)). Weighing the modes of
+  her track by how likely her silence is under each (the IMM's mean then slides back between
+  the two, its spread 500 m) was tried: the USV steered through where she lay, 9 m.
+* ``falsify-colregs-1-0447``: standing on for an overtaker close aboard and a ship from port,
+  a ship at anchor ahead: keeping clear of her came first, and the course left was 180 deg
+  off the one kept, read as a starboard turn (the course kept lay 0.1 deg to port of 000):
+  her wake went 180 deg to port, 17(c). A course reversed is a turn to port too
+  (``test_rule17_stand_on``). Lawful; it does not arrive (an expected failure): the USV runs
+  off on 175 and stands on there for the ship from port until the run ends.
 """
 
 from __future__ import annotations
@@ -186,11 +212,18 @@ CASES = [
 #: change that makes one arrive has to say so here.
 NOT_ARRIVING = {
     "falsify-colregs-1-0039",
+    "falsify-colregs-1-0447",
     "falsify-colregs-1-0413",
     "sample-4242-0181",
 }
 #: The cases not lawful yet (see above), each an expected failure, strict
-NOT_LAWFUL = {"falsify-colregs-1-0084", "falsify-colregs-1-0461"}
+NOT_LAWFUL = {
+    "falsify-colregs-1-0037",
+    "falsify-colregs-1-0084",
+    "falsify-colregs-1-0106",
+    "falsify-colregs-1-0132",
+    "falsify-colregs-1-0461",
+}
 
 
 def judged(path: Path, out: Path) -> dict:
