@@ -7,38 +7,25 @@ from __future__ import annotations
 
 import math
 
+import msgspec
 import numpy as np
 
 from autopilot.colregs.contact import Target
 from autopilot.core import AutopilotCore, OwnFix
 from autopilot.tracking.filters import Estimate
 from tests.helm_sim import Ship, const, simulate
+from tests.test_picture import report as picture_report
 from usv_wire.geodesy import LocalFrame
 from usv_wire.scenario import Colav
 from usv_wire.schemas import AisPosition
 
 FRAME = LocalFrame(38.0, 121.0)
 T0 = 1_780_300_800.0
-KN = 1852.0 / 3600.0
 
 
 def report(t: float, n: float, e: float, msg_type: int) -> AisPosition:
-    lat, lon = FRAME.to_geodetic(n, e)
-    return AisPosition(
-        t_s=t,
-        mmsi=7,
-        msg_type=msg_type,
-        lat_deg=lat,
-        lon_deg=lon,
-        sog_kn=6.0 / KN,
-        cog_deg=0.0,
-        heading_deg=0.0,
-        rot=0.0,
-        nav_status=0,
-        accuracy=True,
-        utc_second=0,
-        source="test",
-    )
+    """A report of hers going north at 6 m/s, from a station of ``msg_type``."""
+    return msgspec.structs.replace(picture_report(t, 7, n, e, 0.0, 6.0), msg_type=msg_type)
 
 
 def heard_then_silent(msg_type: int, silent_s: float) -> Target:
