@@ -26,6 +26,7 @@ from autopilot.helm.behaviours.give_way import presses
 from autopilot.helm.opinion import (
     CONFLICTING_DUTIES,
     LAST_RESORT,
+    MAY_YIELDS,
     Choice,
     Flag,
     HelmContext,
@@ -122,14 +123,17 @@ class SafePassing(Quiet):
         for mmsi, c in ctx.stopped.items():
             # her reports overdue, she may be lying where she was last heard: not within her
             # safe distance of there either (closing on it: a course that opens from it makes
-            # nothing worse)
+            # nothing worse). A place she may be is no ship seen: it yields before the rules
+            # do (binding to rule 2(b), it vetoed the one starboard course left for a head-on
+            # ship 8 km off as an overtaker close aboard missed a report, and the USV departed
+            # 45 deg to port: falsify-colregs-1-0413)
             p = ctx.stopped_predictions[mmsi]
             out.append(
                 Opinion(
                     f"safe passing {mmsi} stopped",
                     "8(d)",
                     veto=(p.tcpa_s > 0.0) & (p.risk_passing_m < c.safe_m),
-                    relax=LAST_RESORT,
+                    relax=MAY_YIELDS,
                     why=f"pass where {mmsi} was last heard at least {c.safe_m:.0f} m off",
                 )
             )
