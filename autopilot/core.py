@@ -30,7 +30,7 @@ KN = 1852.0 / 3600.0
 #: (falsify-colregs-1-0132 of stop 32). A Class A station under way reports every 10 s however
 #: slow: her silence is reports lost, and her next report shows a stop.
 CLASS_B_FAST_S = 30.0
-CLASS_B_SLOW_M_S = 2.0 * 1852.0 / 3600.0
+CLASS_B_SLOW_M_S = 2.0 * KN
 SLOT_GRACE_S = 5.0  # a slot this late is not yet missed (the stations' jitter, the channel)
 #: Where she may lie once stopped: about her last report, give or take the way she carries
 #: (a coaster stopping from 6 m/s runs on a few hundred metres)
