@@ -77,14 +77,18 @@ def simulate(
     speed_m_s: float = 5.0,
     dt: float = 1.0,
     planner: Planner | None = None,
+    swing_deg: Callable[[float], float] | None = None,
 ) -> Run:
+    """``swing_deg``: how far the sea swings the own course over ground off her heading at each
+    time (+ to starboard; none by default)."""
     helm = planner or make_planner(colav or Colav(), PATH, 5.0, mode)
     n = e = 0.0
     heading, speed = R(heading_deg), speed_m_s
     run = Run(separation={s.mmsi: [] for s in ships})
     t = 0.0
     while t < seconds:
-        own = OwnState(t, n, e, heading, heading, speed)
+        cog = heading + (R(swing_deg(t)) if swing_deg is not None else 0.0)
+        own = OwnState(t, n, e, heading, cog, speed)
         command = helm.tick(own, {s.mmsi: s.target(t) for s in ships})
         run.commands.append((t, command))
         run.own.append((t, n, e, math.degrees(heading) % 360.0))
@@ -93,8 +97,9 @@ def simulate(
         if command.finished:
             break
         heading, speed = command.course_rad, command.speed_m_s
-        n += speed * math.cos(heading) * dt
-        e += speed * math.sin(heading) * dt
+        cog = heading + (R(swing_deg(t)) if swing_deg is not None else 0.0)
+        n += speed * math.cos(cog) * dt
+        e += speed * math.sin(cog) * dt
         for s in ships:
             s.step(t, dt)
         t += dt

@@ -10,7 +10,8 @@ import numpy as np
 
 from autopilot.colregs.contact import Target
 from autopilot.helm.opinion import to_port
-from tests.helm_sim import Ship, alteration_deg, const, simulate, steps
+from autopilot.planner import make_planner
+from tests.helm_sim import PATH, Ship, alteration_deg, const, simulate, steps
 from usv_wire.scenario import Colav, Risk
 
 
@@ -175,15 +176,17 @@ def test_a_stand_on_action_for_a_ship_dead_astern_is_to_starboard():
 
 def test_holding_on_for_two_ships_is_never_vetoed_as_worse_than_holding_on():
     """A ship from port (course 028, 5.8 m/s, 3.2 km off on a bearing of 262) and a ship
-    overtaking (course 008, 7.6 m/s, 2.8 km off on 194) that pass the USV, 5 m/s on 000, 40 m
-    and 430 m off, neither giving way. At t = 741 s the overtaker, her CPA two minutes off,
-    is evidently not acting: rule 17(a)(ii) lets the USV act for her, but every turn to
-    starboard brings her closer than holding on and every turn to port is one towards the
-    ship from port (17(c)), so the action the rules only allow yields and the USV holds on.
-    Holding on passes the ship from port inside 200 m six minutes later; that is for rules
-    17(a)(ii) and (b) to mend when their time comes, not a reason to count holding on as
-    worse than holding on. The helm before did, found no lawful course, and turned 80 deg to
-    port under rule 2(b), passing the ship from port 263 m off (sample-4242-0186: 85 deg to
+    overtaking (course 008, 7.6 m/s, 2.8 km off on 194), neither giving way: worked from the
+    straight lines, holding on the USV (5 m/s on 000) passes the overtaker 429 m off at t = 973
+    s and the ship from port 271 m off at t = 1167 s. The overtaker is not evidently failing to
+    keep out of the way (429 m on her track as it is, beyond ``act_dcpa_m``); the ship from
+    port is, and rule 17(a)(ii) lets the USV act for her, but every turn to starboard brings
+    the overtaker closer than holding on and every turn to port is one towards the ship from
+    port (17(c)), so the action the rules only allow yields and the USV holds on, until rule
+    17(b) makes her act. That holding on would pass the ship from port inside her safe distance
+    is for rules 17(a)(ii) and (b) to mend when their time comes, not a reason to count holding
+    on as worse than holding on. The helm before did, found no lawful course, and turned 80 deg
+    to port under rule 2(b), passing the ship from port 263 m off (sample-4242-0186: 85 deg to
     port under rule 2(b), 449 m off)."""
     port = Ship(1, -459.0, -3147.0, const(27.7), const(5.83))
     overtaker = Ship(2, -2671.0, -681.0, const(8.3), const(7.65))
@@ -193,7 +196,72 @@ def test_holding_on_for_two_ships_is_never_vetoed_as_worse_than_holding_on():
         if c.behaviour.startswith("stand-on"):  # never to port for her (17(c))
             assert turned(c) >= -2.0, (t, turned(c), c.reason)
     (t_act, _) = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
-    held = [c for t, c in run.commands if t_act <= t < t_act + 120.0]
+    held = [c for t, c in run.commands if t_act <= t < t_act + 100.0]
     assert all(abs(turned(c)) < 1.0 and c.speed_m_s == 5.0 for c in held)
     assert run.min_separation(1) >= 300.0
     assert run.min_separation(2) >= 400.0
+
+
+def test_the_course_kept_is_the_course_steered_not_the_sea_s_swing_of_it():
+    """A ship 1.5 km astern, 50 m to port, overtaking at 1.5 m/s and holding on (as above). The
+    sea has swung the USV's course over ground 4.4 deg to starboard of her head (000) when the
+    risk arises, and swings it back a minute later. The course she keeps is the one she was
+    steering, 000: kept as the sample, she turned her head onto 004.4 at once and then further
+    as the swing came back, a change of heading of over 5 deg in the first minute (17(a)(i),
+    falsify-colregs-1-0106 and -0037 of stop 32)."""
+    overtaker = Ship(1, -1500.0, -50.0, const(0.0), const(6.5))
+    run = simulate([overtaker], 300, swing_deg=steps(4.4, (72.0, 0.0)))
+    kept = [c for t, c in run.commands if t >= 12.0 and c.behaviour == "stand-on"]
+    assert len(kept) > 200
+    assert all(abs(turned(c)) < 1.0 for c in kept), sorted({round(turned(c), 1) for c in kept})
+
+
+def test_evidently_not_acting_is_read_on_her_track_not_on_its_doubt():
+    """A ship 1.5 km astern, 520 m to port, on 000 at 6.5 m/s, overtaking the USV (5 m/s) at 1.5
+    m/s: holding on, she passes 520 m off, outside her 500 m safe distance. Her track is unsure
+    of her velocity (0.2 m/s), and, narrowed by that doubt, her passing is under 400 m while
+    she is still over a kilometre off. She is no risk beyond doubt and has no action to take:
+    the USV keeps her course and speed throughout (the helm that read the licence of 17(a)(ii)
+    on the narrowed passing acted for an overtaker who had given way to pass 500 m off: 17(a)(i),
+    falsify-colregs-1-0037). Passing 520 m off, worked from the straight lines."""
+    overtaker = Uncertain(1, -1500.0, -520.0, const(0.0), const(6.5))
+    run = simulate([overtaker], 1400)
+    assert not any(c.behaviour.startswith("stand-on-act") for _, c in run.commands)
+    assert all(abs(turned(c)) < 1.0 for t, c in run.commands if t < 1000.0)
+    assert abs(run.min_separation(1) - 520.0) < 5.0
+
+
+def test_a_ship_that_makes_the_risk_late_is_given_her_time_from_then():
+    """A ship 3 km astern, 600 m to starboard, on 000 at 13 m/s, overtaking the USV (5 m/s):
+    holding on she would pass 600 m off, no risk. At t = 275 s, 1 km off (800 m astern, 600 m
+    to starboard), she alters to 348: worked by hand, her relative velocity is (7.72, -2.70)
+    m/s, her CPA 117 s off, passing 302 m off. The risk arises with her alteration, and so
+    do her duty and her time to act: read from when the helm took her in hand (t = 12 s, on
+    its wider reading of risk), her time was long up, and the USV acted the moment she turned
+    (a 17(a)(i) fault to a judge that gives her time from the risk, as this project's does:
+    ``reaction_s`` and ``apparent_within_s``, 105 s). The USV holds on past her CPA, and she
+    passes 302 m off: no extremis (17(b)), no near miss."""
+    overtaker = Ship(1, -3000.0, 600.0, steps(0.0, (275.0, 348.0)), const(13.0))
+    run = simulate([overtaker], 500)
+    acted = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
+    assert acted is None or acted[0] >= 275.0 + 105.0, (acted[0], acted[1].reason)
+    assert abs(run.min_separation(1) - 302.0) < 5.0
+
+
+def test_her_action_is_read_only_once_it_can_be_seen_however_short_the_tcpa_has_become():
+    """falsify-colregs-1-0049's ship on the bench: the USV on 000 at 4.375 m/s; an overtaker
+    from 1.8 km astern, 2.2 km to starboard, on 340.5 at 7.55 m/s, passing 370 m off (a risk,
+    and not keeping out of the way), alters to 313.9 at t = 477.8 s. Worked by hand: she is
+    then 1,085 m off, at a TCPA of 274 s before her turn and 187 s after it, passing 343 m off.
+    Her TCPA is under 240 s (``act_tcpa_s + evident_s``: her deadline) from her turn, and under
+    ``act_tcpa_s`` (150 s) 37 s after it, when the helm of stop 32 acted: before the turn she
+    made at her deadline could be read (the judge gave her until 45 s after it: 17(a)(i)).
+    The USV waits ``apparent_s`` (60 s) from her deadline, then acts, and keeps her safe
+    distance."""
+    overtaker = Ship(1, -1808.02, 2169.82, steps(340.457, (477.8, 313.86)), const(7.549))
+    helm = make_planner(Colav(), PATH, 4.375, "colregs")
+    run = simulate([overtaker], 900, speed_m_s=4.375, planner=helm)
+    acted = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
+    assert acted is not None
+    assert 477.8 + 60.0 <= acted[0] <= 477.8 + 65.0, (acted[0], acted[1].reason)
+    assert run.min_separation(1) > 500.0

@@ -184,7 +184,10 @@ class StandOn(_Table, frozen=True):
     the CPA, or ``evident_s`` after the range first fell below ``act_range_m`` (the range by
     which she must have begun, rule 16's "early": a ship overtaking slowly is at close quarters
     long before her TCPA falls to ``act_tcpa_s``), and not before she has had
-    ``give_way_time_s`` since the risk arose to act and to be seen acting; act at once (17(b))
+    ``give_way_time_s`` since the risk arose to act and to be seen acting, nor ``apparent_s``
+    since her deadline came (the range below ``act_range_m``, or the TCPA below ``act_tcpa_s +
+    evident_s``): an action begun by then takes that long to be seen (rule 8(b), "readily
+    apparent"), however short a manoeuvre has made the TCPA since; act at once (17(b))
     inside ``extremis_dcpa_m`` within ``extremis_tcpa_s``. A course kept that is left for
     another duty (a ship to give way to, one at anchor in the way) is left by at least
     ``yield_min_alteration_deg``, or for a speed reduction to ``yield_speed_fraction`` of the
@@ -193,6 +196,7 @@ class StandOn(_Table, frozen=True):
     act_tcpa_s: Positive = 150.0
     act_range_m: Positive = 1000.0
     evident_s: NonNeg = 90.0
+    apparent_s: NonNeg = 60.0
     give_way_time_s: NonNeg = 130.0
     max_alteration_deg: Annotated[float, msgspec.Meta(gt=0.0, lt=180.0)] = 150.0
     act_dcpa_m: Positive = 400.0

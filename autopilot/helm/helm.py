@@ -204,6 +204,7 @@ class Helm:
             engaged=engaged,
             passed=self.book.passed(own.t_s, WAY_BACK_S),
             stopped=self.stopped(own, motion, targets, contacts),
+            steering=self._previous,
         )
         flags = frozenset(f for b in self.behaviours for f in b.flags(picture))
         picture = dataclasses.replace(picture, flags=flags)

@@ -118,6 +118,8 @@ class Picture:
     #: a ship whose reports are overdue, as she would lie had she stopped at her last report
     #: (``Target.stopped_at``), by MMSI: only the safe distance is owed to her there
     stopped: dict[int, Contact]
+    #: the course and speed the helm last commanded (what the own ship is steering for), if any
+    steering: tuple[float, float] | None
 
     @property
     def standing_on(self) -> bool:

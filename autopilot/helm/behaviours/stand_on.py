@@ -5,10 +5,11 @@ Keep course and speed (17(a)(i)): every candidate but the course and speed kept 
 the level of the rules; another ship's give-way duty may relax it (level 1, conflicting duties),
 and the course and speed then steered are the ones kept for her from there (what she has seen
 the own ship steady on: going back to the old ones would be a change of course). Act (17(a)(ii))
-once the give-way vessel has left it too late: within ``act_tcpa_s`` of the CPA, or
-``evident_s`` after the range first fell below ``act_range_m`` (the range by which she must have
-begun: a slow overtaker is at close quarters long before her TCPA is short), her passing
-distance is still under ``act_dcpa_m``; act at once (17(b)) inside ``extremis_dcpa_m`` within
+once the give-way vessel has left it too late: ``evident_s`` after her deadline (:meth:`due`:
+the range by which she must have begun, or the TCPA; a slow overtaker is at close quarters long
+before her TCPA is short), or within ``act_tcpa_s`` of the CPA once ``apparent_s`` has passed
+since her deadline, her passing distance on her track as it is (not narrowed by its uncertainty:
+"evidently") is still under ``act_dcpa_m``; act at once (17(b)) inside ``extremis_dcpa_m`` within
 ``extremis_tcpa_s``, whatever she is doing. Once acting, the own ship goes on acting until the
 ship is past and clear: a substantial alteration (``min_alteration_deg``) or a speed reduction,
 held, never to port for a ship crossing from port (17(c)), and not one that sails in company
@@ -25,9 +26,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from autopilot.colregs.cpa import Cpa
 from autopilot.colregs.encounters import Encounter, passing_m
 from autopilot.colregs.situations import Role, Situation
-from autopilot.geometry import nearest_turn, velocity
+from autopilot.geometry import nearest_turn, velocity, wrap_pi
 from autopilot.helm.behaviours.base import Quiet
 from autopilot.helm.opinion import (
     ALL_RULES,
@@ -51,6 +53,7 @@ from usv_wire.scenario import StandOn as StandOnTable
 KEEP_COURSE_RAD = math.radians(1.0)
 KEEP_SPEED_FRACTION = 0.05
 HOLD_TOLERANCE_RAD = math.radians(2.0)
+STEERING_TOLERANCE_RAD = math.radians(10.0)
 NO_WORSE_M = 1.0  # a candidate passing her this much closer than holding on is no worse
 #: An action that leaves the two ships sailing in company (their relative speed under
 #: ``COMPANY_FRACTION`` of the planned speed) costs up to this: it never brings her past, and
@@ -85,7 +88,10 @@ class Stand:
     mode: Mode = Mode.KEEPING
     side: float = 0.0
     held_rad: float = 0.0
-    #: when the range first fell below ``act_range_m``: the give-way vessel's deadline by range
+    #: when she first was a risk beyond doubt (:meth:`StandOn.at_risk`): her duty to keep out
+    #: of the way, and her time to act, run from here
+    risk_s: float | None = None
+    #: when the give-way vessel's deadline for acting came (:meth:`StandOn.due`)
     due_s: float | None = None
     #: when she first saw the own ship on the course and speed kept (the encounter's start, or
     #: the end of a yield to another ship's duty): the give-way vessel's time to act runs from
@@ -97,7 +103,17 @@ class Stand:
     notes: list[str] = field(default_factory=list)
 
     @classmethod
-    def of(cls, e: Encounter) -> Stand:
+    def of(cls, e: Encounter, steering: tuple[float, float] | None) -> Stand:
+        """The course and speed to keep for ``e``'s ship: those steered when the risk arose.
+        The encounter's reference is the motion over ground then, a sample the sea swings by
+        several degrees about the heading; where it lies within ``STEERING_TOLERANCE_RAD`` of
+        the course the helm was steering, it is that course that is kept (kept as the sample,
+        4.4 deg off her head, the USV turned onto it and had changed her heading 5 deg at once:
+        17(a)(i), falsify-colregs-1-0106)."""
+        if steering is not None and abs(wrap_pi(steering[0] - e.reference_rad)) <= (
+            STEERING_TOLERANCE_RAD
+        ):
+            return cls(*steering)
         return cls(e.reference_rad, e.reference_speed_m_s)
 
     def alteration(self, course: np.ndarray | float) -> np.ndarray:
@@ -118,7 +134,7 @@ class StandOn(Quiet):
             if e.situation.role is Role.STAND_ON and e.mmsi in p.contacts
         ]
 
-    def stand(self, e: Encounter) -> Stand:
+    def stand(self, e: Encounter, p: Picture) -> Stand:
         """Her memory of ``e``; a ship new to it is stood on for with the course and speed
         already kept for another (the own ship keeps one course, not one per ship)."""
         known = self.stands.get(e.mmsi)
@@ -127,14 +143,14 @@ class StandOn(Quiet):
         kept = [st for st in self.stands.values() if st.mode is Mode.KEEPING]
         if kept:
             return Stand(kept[0].reference_rad, kept[0].reference_speed_m_s)
-        return Stand.of(e)
+        return Stand.of(e, p.steering)
 
     def flags(self, picture: Picture) -> set[Post]:
         """For each ship stood on for: kept for, or acted for (from this tick, if she must act
         now)."""
         out: set[Post] = set()
         for e in self.mine(picture):
-            st = self.stand(e)
+            st = self.stand(e, picture)
             mode = st.mode if st.mode is not Mode.KEEPING else self.must_act(picture, e, st)[0]
             out.add((Flag.KEEPING_FOR if mode is Mode.KEEPING else Flag.ACTING_FOR, e.mmsi))
         return out
@@ -145,14 +161,14 @@ class StandOn(Quiet):
     def candidates(self, picture: Picture) -> list[tuple[float, float]]:
         """Holding on is always in the space: the course and speed kept for each ship."""
         return [
-            (self.stand(e).reference_rad, self.stand(e).reference_speed_m_s)
+            (self.stand(e, picture).reference_rad, self.stand(e, picture).reference_speed_m_s)
             for e in self.mine(picture)
         ]
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out = []
         for e in self.mine(ctx):
-            st = self.stand(e)
+            st = self.stand(e, ctx)
             mode = st.mode
             if mode is Mode.KEEPING:
                 mode = self.must_act(ctx, e, st)[0]
@@ -166,8 +182,10 @@ class StandOn(Quiet):
         for mmsi in [m for m in self.stands if m not in ctx.encounters]:
             del self.stands[mmsi]
         for e in self.mine(ctx):
-            st = self.stands.setdefault(e.mmsi, self.stand(e))
-            if st.due_s is None and ctx.contacts[e.mmsi].range_m < self.table.act_range_m:
+            st = self.stands.setdefault(e.mmsi, self.stand(e, ctx))
+            if st.risk_s is None and self.at_risk(ctx, e, st):
+                st.risk_s = ctx.t_s
+            if st.due_s is None and self.due(ctx, e, st):
                 st.due_s = ctx.t_s
             if st.mode is Mode.KEEPING:
                 mode, reason = self.must_act(ctx, e, st)
@@ -210,20 +228,60 @@ class StandOn(Quiet):
                 f"rule 17(b): {e.mmsi} passing {passing:.0f} m in {now.tcpa_s:.0f} s: "
                 "collision cannot be avoided by her action alone"
             )
-        since_s = e.started_s if st.since_s is None else st.since_s
-        waited = ctx.t_s - since_s >= t.give_way_time_s
-        due_s = (
-            st.due_s if st.due_s is not None else (ctx.t_s if c.range_m < t.act_range_m else None)
+        risk_s = (
+            st.risk_s if st.risk_s is not None else (ctx.t_s if self.at_risk(ctx, e, st) else None)
         )
+        if risk_s is None:
+            return Mode.KEEPING, ""
+        since_s = max(e.started_s if st.since_s is None else st.since_s, risk_s)
+        waited = ctx.t_s - since_s >= t.give_way_time_s
+        due_s = st.due_s if st.due_s is not None else (ctx.t_s if self.due(ctx, e, st) else None)
         if due_s is not None:
             due_s = max(due_s, since_s)
         overdue = due_s is not None and ctx.t_s - due_s >= t.evident_s
-        if waited and (now.tcpa_s < t.act_tcpa_s or overdue) and passing < t.act_dcpa_m:
+        # her action, begun by her deadline, is seen only so long after it, however short the
+        # TCPA has become (an overtaker passing 370 m off turned towards the USV 1.1 km off,
+        # her TCPA falling to 187 s; 37 s later it was under act_tcpa_s and the USV acted,
+        # before her turn could be read: 17(a)(i), falsify-colregs-1-0049 of stop 33)
+        seen = due_s is None or ctx.t_s - due_s >= t.apparent_s
+        # "evidently" not acting: read on her track as it is, not narrowed by its uncertainty
+        # (the narrowing is what keeps the own ship safe, 17(b) above; read into the licence
+        # to leave the course kept, it had a USV act for an overtaker who had given way to a
+        # passing of 500 m, 397 m narrowed: 17(a)(i), falsify-colregs-1-0037)
+        _, likely = self.held_on(ctx, e, st)
+        late = (now.tcpa_s < t.act_tcpa_s and seen) or overdue
+        if waited and late and likely < t.act_dcpa_m:
             return Mode.ACTING_17A_II, (
-                f"rule 17(a)(ii): {e.mmsi} still passing {passing:.0f} m in {now.tcpa_s:.0f} s, "
+                f"rule 17(a)(ii): {e.mmsi} still passing {likely:.0f} m in {now.tcpa_s:.0f} s, "
                 f"{c.range_m:.0f} m off: she is not taking the action the rules require"
             )
         return Mode.KEEPING, ""
+
+    def due(self, ctx: Picture, e: Encounter, st: Stand) -> bool:
+        """Has the give-way vessel's deadline for acting come (rule 16, "early")? Her range
+        below ``act_range_m``, or her TCPA on the course kept below ``act_tcpa_s + evident_s``
+        (an action she begins then is evident by the time the TCPA is ``act_tcpa_s``)."""
+        t = self.table
+        if ctx.contacts[e.mmsi].range_m < t.act_range_m:
+            return True
+        now, _ = self.held_on(ctx, e, st)
+        return now.closing and now.tcpa_s < t.act_tcpa_s + t.evident_s
+
+    def held_on(self, ctx: Picture, e: Encounter, st: Stand) -> tuple[Cpa, float]:
+        """Her CPA, and her passing distance, had the own ship held the course and speed kept:
+        on her track as it is, not narrowed by its uncertainty."""
+        v = velocity(st.reference_rad, st.reference_speed_m_s)
+        return passing_m(ctx.own.ne, v, ctx.contacts[e.mmsi], ctx.colav.risk.tcpa_s, 0.0)
+
+    def at_risk(self, ctx: Picture, e: Encounter, st: Stand) -> bool:
+        """Is she a risk of collision beyond doubt: closing, to pass inside her safe distance
+        had the own ship held on (:meth:`held_on`)? The helm takes a ship in hand on a wider
+        reading (``[colav.risk]``: a passing up to ``dcpa_m``, narrowed by the track's doubt);
+        her duty to keep out of the way arises only with the risk itself, and so does her time
+        to act (an overtaker passing 570 m off turned at 1 km to pass 300 m off: counted from
+        when she was taken in hand, her time was long up, and the USV acted as she turned)."""
+        now, likely = self.held_on(ctx, e, st)
+        return now.closing and likely < ctx.contacts[e.mmsi].safe_m
 
     def _keeping(self, ctx: HelmContext, e: Encounter, st: Stand) -> list[Opinion]:
         """Keep course and speed (yields to another ship's give-way duty); once it has yielded,
