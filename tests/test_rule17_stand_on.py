@@ -265,3 +265,20 @@ def test_her_action_is_read_only_once_it_can_be_seen_however_short_the_tcpa_has_
     assert acted is not None
     assert 477.8 + 60.0 <= acted[0] <= 477.8 + 65.0, (acted[0], acted[1].reason)
     assert run.min_separation(1) > 500.0
+
+
+def test_a_risk_that_ends_and_arises_again_gives_her_time_again():
+    """An overtaker 650 m astern, 150 m to port, on 000 at 8 m/s (passing 150 m off, her CPA
+    217 s away: her deadline has come at the first tick) turns away to 300 at t = 30 s and
+    opens the range for two minutes; at t = 150 s, 1.2 km off on the port quarter (680 m
+    astern, 981 m to port), she turns to 030. Worked by hand: relative velocity (1.93, 4.00)
+    m/s, her CPA 266 s off, passing 186 m off: a new risk, and a new duty to keep out of the way,
+    with its own time to act (``give_way_time_s``, 130 s). The helm that kept the deadline of
+    the first risk acted the moment she turned back (sample-2201-0042 of stop 33: an overtaker
+    at risk again 2.2 km off as the USV turned for two other ships, acted for at once)."""
+    ship = Ship(1, -650.0, -150.0, steps(0.0, (30.0, 300.0), (150.0, 30.0)), const(8.0))
+    run = simulate([ship], 600)
+    acted = run.first(lambda c: c.behaviour.startswith("stand-on-act"))
+    assert acted is not None
+    assert acted[0] >= 150.0 + 130.0, (acted[0], acted[1].reason)
+    assert run.min_separation(1) > 400.0

@@ -91,6 +91,8 @@ class Stand:
     #: when she first was a risk beyond doubt (:meth:`StandOn.at_risk`): her duty to keep out
     #: of the way, and her time to act, run from here
     risk_s: float | None = None
+    #: since when she has been no risk beyond doubt (None: she is one, or never was)
+    calm_s: float | None = None
     #: when the give-way vessel's deadline for acting came (:meth:`StandOn.due`)
     due_s: float | None = None
     #: when she first saw the own ship on the course and speed kept (the encounter's start, or
@@ -183,8 +185,7 @@ class StandOn(Quiet):
             del self.stands[mmsi]
         for e in self.mine(ctx):
             st = self.stands.setdefault(e.mmsi, self.stand(e, ctx))
-            if st.risk_s is None and self.at_risk(ctx, e, st):
-                st.risk_s = ctx.t_s
+            self.track_risk(ctx, e, st)
             if st.due_s is None and self.due(ctx, e, st):
                 st.due_s = ctx.t_s
             if st.mode is Mode.KEEPING:
@@ -256,6 +257,22 @@ class StandOn(Quiet):
                 f"{c.range_m:.0f} m off: she is not taking the action the rules require"
             )
         return Mode.KEEPING, ""
+
+    def track_risk(self, ctx: Picture, e: Encounter, st: Stand) -> None:
+        """When her risk arose; a risk gone for ``apparent_s`` is over, and her deadline with
+        it: one that arises again is a new one, with its own time to act (a stand-on USV whose
+        risk with an overtaker had ended at 369 s, and arose again at 806 s as the USV turned
+        for two other ships, acted for her at once, 2.2 km off and 13 min from her CPA: the
+        deadline her TCPA had set at the start was long past; sample-2201-0042 of stop 33)."""
+        if self.at_risk(ctx, e, st):
+            st.calm_s = None
+            if st.risk_s is None:
+                st.risk_s = ctx.t_s
+            return
+        if st.calm_s is None:
+            st.calm_s = ctx.t_s
+        if ctx.t_s - st.calm_s >= self.table.apparent_s:
+            st.risk_s = st.due_s = None
 
     def due(self, ctx: Picture, e: Encounter, st: Stand) -> bool:
         """Has the give-way vessel's deadline for acting come (rule 16, "early")? Her range
