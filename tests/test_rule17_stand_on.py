@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
-from autopilot.colregs.contact import Target
+from autopilot.colregs.contact import Motion, OwnState, Target, contact
+from autopilot.helm.behaviours.stand_on import Stand, StandOn
 from autopilot.helm.opinion import to_port
 from autopilot.planner import make_planner
+from autopilot.tracking.filters import Estimate
 from tests.helm_sim import PATH, Ship, alteration_deg, const, simulate, steps
 from usv_wire.scenario import Colav, Risk
 
@@ -282,3 +285,23 @@ def test_a_risk_that_ends_and_arises_again_gives_her_time_again():
     assert acted is not None
     assert acted[0] >= 150.0 + 130.0, (acted[0], acted[1].reason)
     assert run.min_separation(1) > 400.0
+
+
+def test_a_tcpa_is_her_deadline_only_while_she_is_a_risk():
+    """The own ship at the origin on 000 at 5 m/s, standing on; a ship 900 m astern on 000 at
+    9.5 m/s, coming up at 4.5 m/s: her CPA is 200 s off, under ``act_tcpa_s + evident_s`` (240
+    s). Worked by hand: 450 m to port she passes 450 m off, inside her 500 m safe distance, 1,006
+    m off now: her deadline has come, by her TCPA (not yet by range). 2,450 m to port she passes
+    2,450 m off, no risk: a TCPA says nothing of a deadline then (taken for one as an overtaker
+    on a near-parallel course passed 2.4 km off, the USV acted for her once she later became a
+    risk, 13 min before her CPA: 17(a)(i), sample-2201-0188 of stop 33)."""
+    own = OwnState(0.0, 0.0, 0.0, 0.0, 0.0, 5.0)
+    motion = Motion(0.0, 5.0, True)
+    stand_on = StandOn(Colav().stand_on)
+    for east, due in ((-450.0, True), (-2450.0, False)):
+        est = Estimate(-900.0, east, 9.5, 0.0, np.eye(2) * 25.0)
+        c = contact(own, motion, Target(7, est, None, 80.0), 500.0, 4.0, 100.0)
+        picture = SimpleNamespace(own=own, contacts={7: c}, colav=Colav())
+        stand = Stand(reference_rad=0.0, reference_speed_m_s=5.0)
+        assert c.range_m > 1000.0
+        assert stand_on.due(picture, SimpleNamespace(mmsi=7), stand) is due, east  # type: ignore[arg-type]

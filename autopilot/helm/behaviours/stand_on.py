@@ -276,13 +276,18 @@ class StandOn(Quiet):
 
     def due(self, ctx: Picture, e: Encounter, st: Stand) -> bool:
         """Has the give-way vessel's deadline for acting come (rule 16, "early")? Her range
-        below ``act_range_m``, or her TCPA on the course kept below ``act_tcpa_s + evident_s``
-        (an action she begins then is evident by the time the TCPA is ``act_tcpa_s``)."""
+        below ``act_range_m``, or, she being a risk (:meth:`at_risk`), her TCPA on the course
+        kept below ``act_tcpa_s + evident_s`` (an action she begins then is evident by the time
+        the TCPA is ``act_tcpa_s``). A TCPA is a deadline only for a risk: an overtaker 2.5 km
+        off on a near-parallel course, her passing 2.4 km, showed a TCPA of 151 s for a tick as
+        the two speeds crossed; taken for her deadline, the USV acted for her 13 min before her
+        CPA (17(a)(i), sample-2201-0188 of stop 33)."""
         t = self.table
-        if ctx.contacts[e.mmsi].range_m < t.act_range_m:
+        c = ctx.contacts[e.mmsi]
+        if c.range_m < t.act_range_m:
             return True
-        now, _ = self.held_on(ctx, e, st)
-        return now.closing and now.tcpa_s < t.act_tcpa_s + t.evident_s
+        now, likely = self.held_on(ctx, e, st)
+        return now.closing and likely < c.safe_m and now.tcpa_s < t.act_tcpa_s + t.evident_s
 
     def held_on(self, ctx: Picture, e: Encounter, st: Stand) -> tuple[Cpa, float]:
         """Her CPA, and her passing distance, had the own ship held the course and speed kept:
