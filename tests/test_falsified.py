@@ -89,15 +89,15 @@ From the falsifier and the samples of stop 26 (2026-12-24, standard 16):
 * ``sample-4242-0086``: an overtaking eased onto a course passing 665 m (the risk distance
   650) was made again a minute later as the passing of a ship holding on wandered below the
   575 m that re-opens it. Eased only onto a course passing 725 m.
-* ``falsify-colregs-1-0084`` (an expected failure): standing on for two overtakers, the USV
-  keeps as her course a COG sample the sea had swung to 355.8 with her head on 000: a 5 deg
-  change of course at once (17(a)(i)). The mean heading over 10 s, as the motion's course or
-  only as the course kept, made this case lawful and sent seed 2201 from 4 runs with a
-  violation to 11 (a rule 18 side chosen the other way at the first tick, near-equal costs):
-  not kept. Nor the command she is settled on as the course every encounter is held to (stop
-  32): this case, ``0106`` and ``0037`` lawful, seed 2201 0 -> 2 runs with a violation and
-  seed 4242 1 -> 5 (2201-0157 acts for a ship from port 15 s earlier, inside the judge's time
-  to act, as on stop 28's form of it).
+* ``falsify-colregs-1-0084`` (lawful since stop 33: see there): standing on for two overtakers,
+  the USV keeps as her course a COG sample the sea had swung to 355.8 with her head on 000: a 5
+  deg change of course at once (17(a)(i)). The mean heading over 10 s, as the motion's course or
+  only as the course kept, made this case lawful and sent seed 2201 from 4 runs with a violation
+  to 11 (a rule 18 side chosen the other way at the first tick, near-equal costs): not kept. Nor
+  the command she is settled on as the course every encounter is held to (stop 32): this case,
+  ``0106`` and ``0037`` lawful, seed 2201 0 -> 2 runs with a violation and seed 4242 1 -> 5
+  (2201-0157 acts for a ship from port 15 s earlier, inside the judge's time to act, as on stop
+  28's form of it).
 * ``falsify-colregs-1-0281``: overtaking a ship 1 km ahead closed at 1 m/s (CPA 16 min off),
   the USV waited five minutes: late by rule 16. A duty waits for its CPA only while she is
   three safe distances off or more.
@@ -169,7 +169,7 @@ alteration to port" in 43 of 500 runs, most a further action for a ship at risk 
 
 From the falsifier of stop 32 (2026-12-25, standard 19, on the helm of stop 31, 4a672af):
 
-* ``falsify-colregs-1-0106`` and ``-0037`` (expected failures): standing on for an overtaker
+* ``falsify-colregs-1-0106`` and ``-0037`` (lawful since stop 33): standing on for an overtaker
   (with ships at anchor ahead; with a ship crossing from port), the course kept is the COG of
   the tick the risk arose, 4.4 deg with her head on 000, and the USV steers it: a change of
   heading over 5 deg at 34 s, 17(a)(i) (the cause of ``0084``, not fixed: see there).
@@ -189,6 +189,37 @@ From the falsifier of stop 32 (2026-12-25, standard 19, on the helm of stop 31, 
   her wake went 180 deg to port, 17(c). A course reversed is a turn to port too
   (``test_rule17_stand_on``). Lawful; it does not arrive (an expected failure): the USV runs
   off on 175 and stands on there for the ship from port until the run ends.
+
+From the falsifier of this stop (2026-12-25, stop 33, standard 19, on 09603ec; the first 62
+runs) and the cases above:
+
+* ``falsify-colregs-1-0049``: standing on for a Class B overtaker passing 370 m off, who turned
+  27 deg towards the USV as her range fell below 1 km: her TCPA fell below ``act_tcpa_s`` 37 s
+  later and the USV acted, before her turn could be read (17(a)(i): the judge gave her until
+  45 s after her deadline). The give-way ship's action is read ``apparent_s`` after her
+  deadline, however short the TCPA has since become (``test_rule17_stand_on``'s her action
+  read only once it can be seen).
+* ``0106``, ``0037`` and ``0084`` are lawful: the course kept is the course the helm was
+  steering when the risk arose, not the sample of the course over ground the sea had swung
+  4.4 deg off her head (``test_rule17_stand_on``'s course kept is the course steered); and
+  whether the give-way ship is evidently not acting is read on her track as it is, not
+  narrowed by its doubt (in ``0037``, an overtaker who had given way to pass 500 m off, 397 m
+  narrowed: ``test_rule17_stand_on``'s evidently not acting read on her track). Her time to act
+  runs from when she became a risk beyond doubt (passing inside her safe distance on her track
+  as it is), not from when the helm took her in hand on its wider reading
+  (``test_rule17_stand_on``'s ship that makes the risk late).
+
+Two cases that arrived on 09603ec do not arrive in their runs' time on this stop's helm (both
+expected failures now): ``0080`` (lawful on both: the stand-on course yields 45 deg for the ship
+at anchor where it yielded 90, the overtaker is acted for at 812 s, 105 deg, and the run ends
+2.9 km of sailing later with the USV 2.3 km off her path) and ``0461`` (not lawful on either:
+the overtaker's risk on the course kept, 60 deg after the yield for the ship from port, arises
+only at 384 s, as she turns towards the USV 700 m off; her time counted from there, the USV
+holds on until 17(b) makes her act at 503 s, 340 m off, and passes her 260 m off; rule 15
+"no alteration to port", which 09603ec broke by 78 deg (a port turn of 83 deg for her at 431
+s), holds, but 17(a)(ii) "not making it worse" fails by -115 m, where it failed by -65 m). ``0039``
+(an expected failure since this stop, run with ``-m slow``) fails rule 14 on 09603ec as here:
+the port departure under rule 2(b) at 270 s, the overtaker closing to 200 m.
 """
 
 from __future__ import annotations
@@ -212,15 +243,15 @@ CASES = [
 #: change that makes one arrive has to say so here.
 NOT_ARRIVING = {
     "falsify-colregs-1-0039",
+    "falsify-colregs-1-0080",
     "falsify-colregs-1-0447",
     "falsify-colregs-1-0413",
+    "falsify-colregs-1-0461",
     "sample-4242-0181",
 }
 #: The cases not lawful yet (see above), each an expected failure, strict
 NOT_LAWFUL = {
-    "falsify-colregs-1-0037",
-    "falsify-colregs-1-0084",
-    "falsify-colregs-1-0106",
+    "falsify-colregs-1-0039",
     "falsify-colregs-1-0132",
     "falsify-colregs-1-0461",
 }
