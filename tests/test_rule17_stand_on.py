@@ -305,3 +305,28 @@ def test_a_tcpa_is_her_deadline_only_while_she_is_a_risk():
         stand = Stand(reference_rad=0.0, reference_speed_m_s=5.0)
         assert c.range_m > 1000.0
         assert stand_on.due(picture, SimpleNamespace(mmsi=7), stand) is due, east  # type: ignore[arg-type]
+
+
+def test_the_least_readily_apparent_yield_is_in_the_space_wherever_the_grid_falls():
+    """Standing on for an overtaker (1.5 km astern, 50 m to port, on 000 at 6.5 m/s) with a ship
+    crossing from starboard to give way to (3.9 km off on 045, on 270 at 5 m/s: the duty that
+    comes first), the USV 5 m west of her path, so that the course she steers is a little to
+    starboard of north, off the candidates' 5 deg grid. The yield is the least one readily
+    apparent to the overtaker, ``yield_min_alteration_deg`` (35) from the course she was
+    steering: on the grid alone, 35 deg was 34.4 from it, too small, and the helm yielded 40,
+    which in three sampled runs of seed 2201 carried the USV 5 km off her path (0009, 0026,
+    0042 of stop 33)."""
+    path = [(0.0, 5.0), (20000.0, 5.0)]
+    ships = [
+        Ship(1, -1500.0, -50.0, const(0.0), const(6.5)),
+        Ship(2, 3900.0, 3900.0, const(270.0), const(5.0)),
+    ]
+    run = simulate(ships, 60, planner=make_planner(Colav(), path, 5.0, "colregs"))
+    steered = [c for t, c in run.commands if t < 12.0][-1]
+    yielded = run.first(lambda c: c.behaviour.startswith("give-way"))
+    assert yielded is not None
+    alteration = alteration_deg(
+        math.degrees(yielded[1].course_rad), math.degrees(steered.course_rad)
+    )
+    assert abs(math.degrees(steered.course_rad)) % 5.0 > 0.1  # off the grid, as worked above
+    assert 35.0 - 1e-6 <= alteration < 36.0, (alteration, yielded[1].reason)

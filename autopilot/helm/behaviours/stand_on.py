@@ -161,11 +161,27 @@ class StandOn(Quiet):
         return {m for m, st in self.stands.items() if st.mode is not Mode.KEEPING}
 
     def candidates(self, picture: Picture) -> list[tuple[float, float]]:
-        """Holding on is always in the space: the course and speed kept for each ship."""
-        return [
-            (self.stand(e, picture).reference_rad, self.stand(e, picture).reference_speed_m_s)
-            for e in self.mine(picture)
-        ]
+        """Holding on is always in the space: the course and speed kept for each ship; and the
+        least yield of that course that is readily apparent, ``yield_min_alteration_deg`` to
+        either side (the grid's 5 deg steps fall where they fall: with the course kept 0.1 deg
+        to starboard of north, a 35 deg yield was 34.9 on the grid, too small, and the USV
+        yielded 40 deg, which left it 5 km off its path in three sampled runs of seed 2201)."""
+        out = []
+        least = math.radians(self.table.yield_min_alteration_deg)
+        for e in self.mine(picture):
+            st = self.stand(e, picture)
+            out.append((st.reference_rad, st.reference_speed_m_s))
+            if st.mode is Mode.KEEPING:
+                course, speed = (
+                    st.left
+                    if st.left is not None
+                    else (
+                        st.reference_rad,
+                        st.reference_speed_m_s,
+                    )
+                )
+                out += [(course + least, speed), (course - least, speed)]
+        return out
 
     def opinions(self, ctx: HelmContext) -> list[Opinion]:
         out = []
