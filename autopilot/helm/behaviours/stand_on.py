@@ -97,7 +97,8 @@ class Stand:
     due_s: float | None = None
     #: when she first saw the own ship on the course and speed kept (the encounter's start, or
     #: the end of a yield to another ship's duty): the give-way vessel's time to act runs from
-    #: here, as the judge reads it (a course changed for another ship is a new one to plan on)
+    #: here, or from ``risk_s`` if later, as the judge reads it (a course changed for another
+    #: ship is a new one to plan on)
     since_s: float | None = None
     #: while the course kept is left for another ship's duty: the course and speed kept before
     #: (what the size of that yield is measured from)
@@ -172,14 +173,7 @@ class StandOn(Quiet):
             st = self.stand(e, picture)
             out.append((st.reference_rad, st.reference_speed_m_s))
             if st.mode is Mode.KEEPING:
-                course, speed = (
-                    st.left
-                    if st.left is not None
-                    else (
-                        st.reference_rad,
-                        st.reference_speed_m_s,
-                    )
-                )
+                course, speed = st.left or (st.reference_rad, st.reference_speed_m_s)
                 out += [(course + least, speed), (course - least, speed)]
         return out
 
